@@ -1,0 +1,57 @@
+# oei_advisor: one command for the demo, one for the tests. Each sets up what it needs.
+#   make test    build the venv, the message package and the package, then run the tests
+#   make demo    (after issue 7) fly the scripted JSBSim mission with the advisor
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.stamps
+BUILD := build
+
+# DDS discovery stays on loopback for every command of ours (see shared/notes/ros2-from-pypi.md).
+export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+export PIP_DISABLE_PIP_VERSION_CHECK := 1
+export PYTHONDONTWRITEBYTECODE := 1
+
+MSG_SOURCES := $(wildcard msg_defs/msg/*.msg msg_defs/srv/*.srv) msg_defs/CMakeLists.txt msg_defs/package.xml
+
+.PHONY: all setup test lint perf-tables clean distclean
+
+all: setup
+
+setup: $(STAMP)/package
+
+$(STAMP)/deps: requirements.lock
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --no-input -r requirements.lock
+	$(PY) tools/fix_wheel_cmake_paths.py $(VENV)
+	@mkdir -p $(STAMP) && touch $@
+
+$(STAMP)/msgs: $(STAMP)/deps $(MSG_SOURCES)
+	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake -S msg_defs -B $(BUILD)/msg_defs \
+	  -DCMAKE_PREFIX_PATH=$(CURDIR)/$(VENV) -DCMAKE_INSTALL_PREFIX=$(CURDIR)/$(VENV) \
+	  -DPython3_EXECUTABLE=$(CURDIR)/$(PY) \
+	  -DPYTHON_INSTALL_DIR=lib/python$$($(PY) -c 'import sys;print(f"{sys.version_info[0]}.{sys.version_info[1]}")')/site-packages \
+	  -DBUILD_TESTING=OFF --log-level=WARNING > $(BUILD)/msg_defs.log 2>&1 || { cat $(BUILD)/msg_defs.log; exit 1; }
+	cmake --build $(BUILD)/msg_defs -j2 >> $(BUILD)/msg_defs.log 2>&1 || { tail -50 $(BUILD)/msg_defs.log; exit 1; }
+	cmake --install $(BUILD)/msg_defs >> $(BUILD)/msg_defs.log 2>&1 || { tail -50 $(BUILD)/msg_defs.log; exit 1; }
+	@touch $@
+
+$(STAMP)/package: $(STAMP)/msgs setup.py setup.cfg package.xml
+	$(PY) -m pip install --quiet --no-input --no-deps --no-build-isolation -e .
+	@touch $@
+
+test: setup
+	$(PY) -m pytest $(PYTEST_ARGS)
+
+lint: setup
+	$(VENV)/bin/ruff check oei_advisor test tools
+
+perf-tables: setup
+	$(VENV)/bin/oei-perf tables
+
+clean:
+	rm -rf $(BUILD) .pytest_cache
+
+distclean: clean
+	rm -rf $(VENV) *.egg-info

@@ -1,0 +1,23 @@
+cmake_minimum_required(VERSION 3.8)
+project(oei_advisor_msgs)
+
+find_package(ament_cmake REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+find_package(std_msgs REQUIRED)
+
+rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/AirData.msg"
+  "msg/EngineStatus.msg"
+  "msg/EngineState.msg"
+  "msg/AdvisoryStatus.msg"
+  "msg/SpeedAdvisory.msg"
+  "msg/TrimSolution.msg"
+  "msg/TrimAdvisory.msg"
+  "msg/TurnSideMargins.msg"
+  "msg/TurnAdvisory.msg"
+  "srv/SetEngineFailure.srv"
+  DEPENDENCIES std_msgs
+)
+
+ament_export_dependencies(rosidl_default_runtime)
+ament_package()

@@ -1,0 +1,50 @@
+# Recommended cruise speed for the selected objective, the two optima, the speed envelope,
+# the ceiling and the drift-down target. Speeds are true airspeed unless named otherwise.
+uint8 OBJECTIVE_RANGE=0
+uint8 OBJECTIVE_ENDURANCE=1
+
+uint8 SCHEDULE_CONSTANT_ALTITUDE_CONSTANT_SPEED=0   # thesis Eq. 17/18
+uint8 SCHEDULE_CONSTANT_LIFT_CONSTANT_SPEED=1       # cruise climb, Eq. 28/29
+uint8 SCHEDULE_CONSTANT_ALTITUDE_CONSTANT_LIFT=2    # Eq. 30/31
+
+std_msgs/Header header            # stamp = stamp of the inputs used
+AdvisoryStatus status
+
+uint8 objective
+uint8 schedule
+bool[] engine_operative           # per engine index, as used by the advisor
+uint8 operative_engine_count
+float64 perf_factor               # fuel-flow correction applied to the predictions (1.0 = model)
+
+# advised target for the selected objective
+float64 target_mach
+float64 target_tas_mps
+float64 target_cas_mps
+
+# best-range optimum
+float64 best_range_mach
+float64 best_range_tas_mps
+float64 best_range_range_m            # predicted still-air range on usable fuel above reserve
+float64 best_range_endurance_s
+float64 best_range_specific_range_mpkg
+float64 best_range_fuel_flow_kgps
+
+# best-endurance optimum
+float64 best_endurance_mach
+float64 best_endurance_tas_mps
+float64 best_endurance_range_m
+float64 best_endurance_endurance_s
+float64 best_endurance_specific_range_mpkg
+float64 best_endurance_fuel_flow_kgps
+
+# speed envelope at the present altitude and mass (TAS); NaN where it does not exist
+float64 stall_tas_mps
+float64 vmca_tas_mps
+float64 min_level_tas_mps             # Vmin: thrust available = drag, low-speed side
+float64 max_level_tas_mps             # Vmax: thrust available = drag, high-speed side
+
+# altitude capability
+float64 ceiling_pressure_altitude_m   # with the operative engines, at the present mass
+bool altitude_holdable
+float64 driftdown_pressure_altitude_m # NaN when the present altitude can be held
+float64 driftdown_tas_mps             # NaN when the present altitude can be held

@@ -1,0 +1,32 @@
+"""ament_python package oei_advisor (also pip-installable into the project venv)."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "oei_advisor"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test", "test.*"]),
+    package_data={"oei_advisor.aircraft": ["*.yaml"]},
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/launch", glob("launch/*.launch.py")),
+        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+    ],
+    install_requires=["setuptools", "numpy", "scipy", "PyYAML"],
+    zip_safe=True,
+    maintainer="oei_advisor maintainers",
+    maintainer_email="maintainers@oei-advisor.example.com",
+    description="One-engine-inoperative performance advisor (ROS 2 Jazzy)",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+            "oei-perf = oei_advisor.cli.perf:main",
+        ],
+    },
+)

@@ -1,0 +1,22 @@
+"""Test-wide fixtures. DDS stays on loopback and every test run gets its own ROS domain."""
+
+from __future__ import annotations
+
+import os
+
+# Set before anything initialises rclpy (rcl reads these at context init), and inherited by
+# every subprocess a test starts. Without the first, Fast DDS multicasts discovery out of every
+# interface; see shared/notes/ros2-from-pypi.md.
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+os.environ.pop("ROS_LOCALHOST_ONLY", None)
+if "OEI_TEST_ROS_DOMAIN_ID" not in os.environ:
+    # 1..100: a domain per test run, so a running demo and a test run never see each other.
+    os.environ["OEI_TEST_ROS_DOMAIN_ID"] = str(1 + os.getpid() % 100)
+os.environ["ROS_DOMAIN_ID"] = os.environ["OEI_TEST_ROS_DOMAIN_ID"]
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def ros_domain_id() -> int:
+    return int(os.environ["ROS_DOMAIN_ID"])
