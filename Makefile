@@ -28,6 +28,7 @@ $(STAMP)/deps: requirements.lock
 	@mkdir -p $(STAMP) && touch $@
 
 $(STAMP)/msgs: $(STAMP)/deps $(MSG_SOURCES)
+	@mkdir -p $(BUILD)
 	AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) cmake -S msg_defs -B $(BUILD)/msg_defs \
 	  -DCMAKE_PREFIX_PATH=$(CURDIR)/$(VENV) -DCMAKE_INSTALL_PREFIX=$(CURDIR)/$(VENV) \
 	  -DPython3_EXECUTABLE=$(CURDIR)/$(PY) \
