@@ -14,7 +14,7 @@ if "OEI_TEST_ROS_DOMAIN_ID" not in os.environ:
     os.environ["OEI_TEST_ROS_DOMAIN_ID"] = str(1 + os.getpid() % 100)
 os.environ["ROS_DOMAIN_ID"] = os.environ["OEI_TEST_ROS_DOMAIN_ID"]
 
-import pytest  # noqa: E402
+import pytest
 
 
 @pytest.fixture(scope="session")
