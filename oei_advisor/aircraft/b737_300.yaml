@@ -120,6 +120,11 @@ propulsion:
   # Inlet (highlight) diameter for Eq. 21. CFM56-3 nacelle inlet ≈ 1.60 m (Jane's Aero-Engines:
   # 60 in fan in a 2.0 m-wide nacelle). Torenbeek Appendix F uses the inlet diameter.
   inlet_diameter_m: 1.60
+  # Eq. 21, second term: Torenbeek writes it with the NOZZLE exit diameter (the garbled
+  # thesis text shows di twice). CFM56-3 fan nozzle exit ≈ 1.25 m (fan-duct exit area about
+  # 0.65 of the 60 in fan face, Jane's Aero-Engines cut-away). Used by the corrected variant;
+  # the thesis variant keeps the inlet diameter in both terms, as printed.
+  nozzle_diameter_m: 1.25
   # Eq. 21: mean nozzle-exit to free-stream velocity ratio of a windmilling engine. Torenbeek
   # (Synthesis, App. F-4.3): 0.92 for a high-bypass fan with fixed-pitch fan windmilling.
   windmill_nozzle_velocity_ratio: 0.92
@@ -190,6 +195,7 @@ variants:
     sfc_correction_factor: 1.425       # thesis §4.5
     compressibility_drag: false
     windmilling_drag: false            # Eq. 21 is used for the yawing moment only
+    windmill_uses_nozzle_diameter: false
     oei_thrust_rating: max_cruise
     # Table 13's Vmca follow from Eq. 26 only with an engine arm of ≈ 9.0 m (SL: 0.196 M with
     # cruise thrust at M 0.2 and 15° rudder). The real arm is 4.9 m; 9.0 m is the thesis's.
@@ -205,14 +211,18 @@ variants:
     thrust_model: table                # bilinear in (σ, M) on Table 28, no polynomial fit
     sfc_model: table                   # bilinear in (M, FN/δFN*) on Table 30
     sfc_thrust_basis: thrust_required
-    # Calibrated on the AEO manual rows only (thesis Table 21, 4 rows), least squares on
-    # log(SR): see oei_advisor/perf/calibration.py and test_validation.py. Re-run with
-    # `oei-perf calibrate`. Table 22 (OEI) is never used for fitting.
-    sfc_correction_factor: 1.425
+    # Calibrated on the AEO manual rows only (thesis Table 21: 35/30/20/10 kft, 60 t -> 50 t),
+    # least squares on log(S.R): oei_advisor/perf/calibration.py, `oei-perf calibrate`.
+    # Residuals after the fit: within ±0.2 % on the four rows. Table 22 (OEI) is never used for
+    # fitting; it is the independent check (all five rows within 5 %, see the README).
+    # The SFC temperature exponent comes out at 0.31 instead of App. D's 0.606: with SFC at the
+    # true thrust, the chart data's θ^0.606 over-predicts the low-altitude burn of the CFM56-3.
+    sfc_correction_factor: 1.4256
+    sfc_theta_exponent: 0.3065
     compressibility_drag: true
-    drag_divergence_mach: 0.76
+    drag_divergence_mach: 0.796
     windmilling_drag: true
     oei_thrust_rating: max_continuous
     vmca_method: lateral_trim          # rudder-limited speed from the Eq. 20 solution
-    lateral_trim_mode: bank
+    lateral_trim_mode: zero_sideslip
     sweep_max_mach: 0.84

@@ -126,6 +126,7 @@ class Propulsion:
     static_thrust_sea_level_n: float = _r(1000.0, 600_000.0)
     fan_diameter_m: float = _r(0.2, 4.0)
     inlet_diameter_m: float = _r(0.2, 4.0)
+    nozzle_diameter_m: float = _r(0.2, 4.0)
     windmill_nozzle_velocity_ratio: float = _r(0.0, 1.0)
     engine_lateral_arm_m: float = _r(0.5, 40.0)
     sfc_theta_exponent: float = _r(0.0, 1.5)
@@ -165,9 +166,11 @@ class Variant:
     sfc_model: str = "fit"
     sfc_thrust_basis: str = "thrust_required"
     sfc_correction_factor: float = _r(0.5, 3.0, 1.425)
+    sfc_theta_exponent: float = _r(0.0, 1.5, math.nan)   # NaN: the engine data's exponent
     compressibility_drag: bool = False
     drag_divergence_mach: float = _r(0.5, 0.95, 0.78)
     windmilling_drag: bool = True
+    windmill_uses_nozzle_diameter: bool = True
     oei_thrust_rating: str = "max_continuous"
     engine_lateral_arm_m: float = _r(0.5, 40.0, math.nan)
     vmca_method: str = "lateral_trim"

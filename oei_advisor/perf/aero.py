@@ -77,13 +77,17 @@ class Aerodynamics:
     def windmilling_drag_coefficient(self, mach: ArrayLike) -> np.ndarray:
         """Eq. 21 (Torenbeek App. F): drag of one windmilling engine, on wing area.
 
-        CD_wme S = 0.0785 di² + 2/(1 + 0.16 M²) · (π/4) di² · (Vn/V)(1 - Vn/V)
+        CD_wme S = 0.0785 di² + 2/(1 + 0.16 M²) · (π/4) dn² · (Vn/V)(1 - Vn/V)
+
+        dn is the nozzle exit diameter in Torenbeek; the thesis prints the inlet diameter in
+        both terms, which the ``thesis`` variant keeps (``windmill_uses_nozzle_diameter``).
         """
         p = self.ac.propulsion
         m = np.asarray(mach, dtype=float)
         di2 = p.inlet_diameter_m**2
+        dn2 = p.nozzle_diameter_m**2 if self.variant.windmill_uses_nozzle_diameter else di2
         r = p.windmill_nozzle_velocity_ratio
-        area = 0.0785 * di2 + 2.0 / (1.0 + 0.16 * m**2) * (np.pi / 4.0) * di2 * r * (1.0 - r)
+        area = 0.0785 * di2 + 2.0 / (1.0 + 0.16 * m**2) * (np.pi / 4.0) * dn2 * r * (1.0 - r)
         return area / self.s_ref_m2
 
     # -- deflected controls -----------------------------------------------------------------

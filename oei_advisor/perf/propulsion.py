@@ -92,7 +92,8 @@ class Propulsion:
     ) -> np.ndarray:
         """Thrust-specific fuel consumption (1/h, i.e. N/h of fuel weight per N) — Eq. 5.
 
-        SFC = cf · θ^0.606 · (A τ² + B τ + C), τ = FN/(δ FN*), with cf the variant's calibration.
+        SFC = cf · θ^x · (A τ² + B τ + C), τ = FN/(δ FN*); x = 0.606 (App. D) unless the
+        variant calibrates it; cf is the variant's calibration.
         """
         m = np.asarray(mach, dtype=float)
         tau = self.thrust_ratio(thrust_per_engine_n, atm)
@@ -102,7 +103,10 @@ class Propulsion:
         else:
             m_b, t_b = np.broadcast_arrays(m, tau)
             base = self._sfc_table(np.stack([m_b.ravel(), t_b.ravel()], -1)).reshape(m_b.shape)
-        theta_term = atm.theta ** self.data.sfc_theta_exponent
+        exponent = self.variant.sfc_theta_exponent
+        if not np.isfinite(exponent):
+            exponent = self.data.sfc_theta_exponent
+        theta_term = atm.theta**exponent
         return self.variant.sfc_correction_factor * theta_term * base
 
     def sfc_per_s(

@@ -1,0 +1,194 @@
+"""Range and endurance: the three Breguet schedules (Eq. 17/18, 28/29, 30/31), the
+weight-step integration (Eq. 32-35) and the optimum range and endurance speeds."""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.optimize import minimize_scalar
+
+from oei_advisor.perf.atmosphere import G0_MPS2, dynamic_pressure_pa, isa
+from oei_advisor.perf.envelope import SpeedEnvelope, speed_envelope
+from oei_advisor.perf.model import EngineOut, LevelFlight, PerformanceModel
+
+
+class Schedule(enum.Enum):
+    CONSTANT_ALTITUDE_CONSTANT_SPEED = 0     # Eq. 17/18 (the thesis's main schedule)
+    CONSTANT_LIFT_CONSTANT_SPEED = 1         # cruise climb, Eq. 28/29
+    CONSTANT_ALTITUDE_CONSTANT_LIFT = 2      # Eq. 30/31
+
+
+class Objective(enum.Enum):
+    RANGE = 0
+    ENDURANCE = 1
+
+
+@dataclass(frozen=True)
+class CruiseResult:
+    mach: np.ndarray
+    tas_mps: np.ndarray
+    range_m: np.ndarray
+    endurance_s: np.ndarray
+    specific_range_mpkg: np.ndarray        # at the initial mass
+    fuel_flow_kgps: np.ndarray             # at the initial mass
+
+
+def _breguet_terms(lf_mid: LevelFlight, model: PerformanceModel):
+    """Constant c and an equivalent parabolic polar (CD0', K) at the mid-cruise weight.
+
+    The thesis holds c constant (§5.6.1); the OEI windmilling and control drag are folded
+    into CD0' so Eq. 17/18 keep their closed form.
+    """
+    k = model.aircraft.aero.k_induced_clean
+    cd_total = lf_mid.drag_n / (lf_mid.dynamic_pressure_pa * model.wing_area_m2)
+    cd0_eff = cd_total - k * lf_mid.cl**2
+    thrust_specific = lf_mid.fuel_flow_kgps * G0_MPS2 / lf_mid.drag_n      # c, 1/s
+    return cd0_eff, k, thrust_specific
+
+
+def breguet(model: PerformanceModel, mach: ArrayLike, altitude_m: float, mass_initial_kg: float,
+            mass_final_kg: float, engine_out: EngineOut = EngineOut.NONE,
+            schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED) -> CruiseResult:
+    """Closed-form range and endurance for the three schedules.
+
+    Eq. 17: R = V/(c√(K CD0)) [atan(Wi/(qS)·√(K/CD0)) - atan(Wf/(qS)·√(K/CD0))]
+    Eq. 18: E = R/V
+    Eq. 28/29 (CL, V constant: cruise climb): R = (V/c)(L/D) ln(Wi/Wf), E = (1/c)(L/D) ln(Wi/Wf)
+    Eq. 30 (h, CL constant): R = (2/c)·√(2/(ρS))·(√CL/CD)(√Wi - √Wf); Eq. 31 is printed with
+    the same √W form; the endurance at constant CL is (1/c)(CL/CD) ln(Wi/Wf) whatever the
+    altitude (integrating dE = -dW/(cD) with D = W CD/CL), which is what is computed.
+    For the constant-lift schedules ``mach`` is the Mach at the initial weight.
+    """
+    atm = isa(altitude_m)
+    m = np.asarray(mach, dtype=float)
+    wi, wf = mass_initial_kg * G0_MPS2, mass_final_kg * G0_MPS2
+    mass_mid = 0.5 * (mass_initial_kg + mass_final_kg)
+    s = model.wing_area_m2
+    lf_i = model.level_flight(m, altitude_m, mass_initial_kg, engine_out, atm=atm)
+    if schedule is Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED:
+        lf_mid = model.level_flight(m, altitude_m, mass_mid, engine_out, atm=atm)
+        cd0, k, c = _breguet_terms(lf_mid, model)
+        qs = dynamic_pressure_pa(m, atm.pressure_pa) * s
+        root = np.sqrt(k / cd0)
+        span = np.arctan(wi / qs * root) - np.arctan(wf / qs * root)
+        v = lf_i.tas_mps
+        endurance = span / (c * np.sqrt(k * cd0))
+        range_m = v * endurance
+    else:
+        # constant CL: evaluate L/D and c where the initial-weight CL is flown at mid weight
+        cl = lf_i.cl
+        if schedule is Schedule.CONSTANT_LIFT_CONSTANT_SPEED:
+            # cruise climb: same V and CL, so q falls with W; altitude rises
+            delta_mid = lf_i.dynamic_pressure_pa * (mass_mid / mass_initial_kg) / \
+                (0.7 * 101_325.0 * m**2)
+            from oei_advisor.perf.atmosphere import pressure_altitude_from_pressure
+            h_mid = pressure_altitude_from_pressure(delta_mid * 101_325.0)
+            lf_mid = model.level_flight(m, h_mid, mass_mid, engine_out)
+        else:
+            m_mid = m * np.sqrt(mass_mid / mass_initial_kg)
+            lf_mid = model.level_flight(m_mid, altitude_m, mass_mid, engine_out, atm=atm)
+        cd = lf_mid.drag_n / (lf_mid.dynamic_pressure_pa * s)
+        c = lf_mid.fuel_flow_kgps * G0_MPS2 / lf_mid.drag_n
+        l_over_d = cl / cd
+        endurance = l_over_d / c * np.log(wi / wf)                         # Eq. 29 / 31
+        if schedule is Schedule.CONSTANT_LIFT_CONSTANT_SPEED:
+            range_m = lf_i.tas_mps * endurance                             # Eq. 28
+        else:
+            rho = float(atm.density_kgpm3)
+            range_m = 2.0 / c * np.sqrt(2.0 / (rho * s)) * np.sqrt(cl) / cd * (
+                np.sqrt(wi) - np.sqrt(wf))                                 # Eq. 30
+    return CruiseResult(m, lf_i.tas_mps, range_m, endurance, lf_i.specific_range_mpkg,
+                        lf_i.fuel_flow_kgps)
+
+
+def step_integration(model: PerformanceModel, mach: ArrayLike, altitude_m: float,
+                     mass_initial_kg: float, mass_final_kg: float,
+                     engine_out: EngineOut = EngineOut.NONE, steps: int = 5,
+                     perf_factor: float = 1.0) -> CruiseResult:
+    """Eq. 32-35 at constant altitude and speed: R = Σ (S.R)_avg ΔW, E = Σ (S.E)_avg ΔW.
+
+    Each step's average is the mean of S.R (= V/(c T_req), here V/fuel flow) at the step's
+    end weights, the SFC recomputed at each weight. ``perf_factor`` scales the fuel flow.
+    """
+    atm = isa(altitude_m)
+    m = np.asarray(mach, dtype=float)
+    masses = np.linspace(mass_initial_kg, mass_final_kg, steps + 1)
+    sr = []
+    se = []
+    for mass in masses:
+        lf = model.level_flight(m, altitude_m, mass, engine_out, atm=atm)
+        ff = lf.fuel_flow_kgps * perf_factor
+        sr.append(lf.tas_mps / ff)
+        se.append(1.0 / ff)
+    sr_arr, se_arr = np.array(sr), np.array(se)
+    dm = (mass_initial_kg - mass_final_kg) / steps
+    range_m = np.sum(0.5 * (sr_arr[1:] + sr_arr[:-1]), axis=0) * dm
+    endurance = np.sum(0.5 * (se_arr[1:] + se_arr[:-1]), axis=0) * dm
+    lf0 = model.level_flight(m, altitude_m, mass_initial_kg, engine_out, atm=atm)
+    return CruiseResult(m, lf0.tas_mps, range_m, endurance, sr_arr[0], lf0.fuel_flow_kgps *
+                        perf_factor)
+
+
+@dataclass(frozen=True)
+class Optimum:
+    objective: Objective
+    mach: float
+    tas_mps: float
+    range_m: float
+    endurance_s: float
+    specific_range_mpkg: float
+    fuel_flow_kgps: float
+    feasible: bool           # a sustainable speed range exists
+    bound_limited: str       # "", "low" or "high": the optimum sits on an envelope bound
+
+
+def usable_speed_range(envelope: SpeedEnvelope, model: PerformanceModel) -> tuple[float, float]:
+    """[lowest usable, highest sustainable] Mach; (nan, nan) when level flight is impossible."""
+    if not envelope.level_flight_possible:
+        return float("nan"), float("nan")
+    lo = envelope.lowest_usable_mach
+    hi = min(envelope.max_level_mach, model.variant.sweep_max_mach)
+    if lo >= hi:
+        return float("nan"), float("nan")
+    return lo, hi
+
+
+def optimum(model: PerformanceModel, objective: Objective, altitude_m: float,
+            mass_initial_kg: float, mass_final_kg: float,
+            engine_out: EngineOut = EngineOut.NONE,
+            schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
+            envelope: SpeedEnvelope | None = None, perf_factor: float = 1.0,
+            n_grid: int = 40) -> Optimum:
+    """Best-range or best-endurance Mach within the usable speed range (grid, then bounded
+    scipy refinement around the best grid point)."""
+    env = envelope or speed_envelope(model, altitude_m, mass_initial_kg, engine_out)
+    lo, hi = usable_speed_range(env, model)
+    if not np.isfinite(lo):
+        nan = float("nan")
+        return Optimum(objective, nan, nan, nan, nan, nan, nan, False, "")
+
+    def evaluate(m: ArrayLike) -> CruiseResult:
+        res = breguet(model, m, altitude_m, mass_initial_kg, mass_final_kg, engine_out, schedule)
+        return CruiseResult(res.mach, res.tas_mps, res.range_m / perf_factor,
+                            res.endurance_s / perf_factor, res.specific_range_mpkg / perf_factor,
+                            res.fuel_flow_kgps * perf_factor)
+
+    def score(res: CruiseResult) -> np.ndarray:
+        return res.range_m if objective is Objective.RANGE else res.endurance_s
+
+    grid = np.linspace(lo, hi, n_grid)
+    values = score(evaluate(grid))
+    i = int(np.nanargmax(values))
+    a, b = grid[max(i - 1, 0)], grid[min(i + 1, n_grid - 1)]
+    best = minimize_scalar(lambda x: -float(score(evaluate(x))), bounds=(a, b), method="bounded",
+                           options={"xatol": 1e-4})
+    mach = float(best.x) if -best.fun >= values[i] else float(grid[i])
+    res = evaluate(mach)
+    tol = 2e-3
+    limited = "low" if mach - lo < tol else ("high" if hi - mach < tol else "")
+    return Optimum(objective, mach, float(res.tas_mps), float(res.range_m),
+                   float(res.endurance_s), float(res.specific_range_mpkg),
+                   float(res.fuel_flow_kgps), True, limited)
