@@ -169,10 +169,13 @@ propulsion:
   sfc_fit_b: [3.4373, -4.3697, 0.1561, -0.4195]
   sfc_fit_c: [0.7853, 0.3667]
   sfc_theta_exponent: 0.606             # Eq. 5 / Appendix D
-  # Maximum continuous over maximum cruise thrust. Jenkinson et al. ch. 9 give max climb
-  # (≈ MCT for the CFM56-3 in flight) about 6-10 % above max cruise at the same Mach and
-  # altitude; 1.08 taken. Not fitted to any OEI data.
-  max_continuous_over_cruise: 1.08
+  # Maximum continuous (MCT) over the chart's maximum-cruise thrust, for the live engine when
+  # one is out (corrected variant). Calibrated, `oei-perf calibrate`, on the flight manual's OEI
+  # altitude capability quoted in thesis §5.7.4 (12,300 ft at 60 t, MCT, 100 ft/min residual,
+  # ISA+10): 0.993. Jenkinson's max climb is 6-10 % above max cruise, but the generic
+  # BPR-6.5 chart's max-cruise line already sits at the CFM56-3's MCT at these altitudes.
+  # This is not Table 22 data (the OEI cruise rows stay an independent check).
+  max_continuous_over_cruise: 0.993
 
 control_limits:
   rudder_deg: 15.0          # thesis §5.4.5 / §6.5.3: max rudder 15°

@@ -130,7 +130,7 @@ class Propulsion:
     windmill_nozzle_velocity_ratio: float = _r(0.0, 1.0)
     engine_lateral_arm_m: float = _r(0.5, 40.0)
     sfc_theta_exponent: float = _r(0.0, 1.5)
-    max_continuous_over_cruise: float = _r(1.0, 1.5)
+    max_continuous_over_cruise: float = _r(0.8, 1.5)
     thrust_fit_a: tuple[float, ...] = ()
     thrust_fit_b: tuple[float, ...] = ()
     thrust_fit_c: tuple[float, ...] = ()

@@ -49,7 +49,8 @@ def calibrate(variant: str = "corrected", aircraft: Aircraft | None = None) -> C
     aircraft = aircraft or load_aircraft()
 
     def residuals(x: np.ndarray) -> np.ndarray:
-        model = with_parameters(aircraft, variant, dict(zip(PARAMETERS, map(float, x))))
+        values = dict(zip(PARAMETERS, map(float, x), strict=True))
+        model = with_parameters(aircraft, variant, values)
         return np.array([np.log(model_specific_range_nmpkg(model, r) / r.specific_range_nmpkg)
                          for r in AEO_ROWS])
 
@@ -58,3 +59,36 @@ def calibrate(variant: str = "corrected", aircraft: Aircraft | None = None) -> C
           start.sfc_theta_exponent if np.isfinite(start.sfc_theta_exponent) else 0.606]
     sol = least_squares(residuals, x0, bounds=(LOWER, UPPER), x_scale=SCALE)
     return Calibration(*map(float, sol.x), residuals=tuple(map(float, sol.fun)))
+
+
+# Flight planning manual, OEI long-range-cruise altitude capability (thesis §5.7.4, Table 39):
+# 12,300 ft at 60,000 kg with maximum continuous thrust, 100 ft/min residual climb, ISA+10 °C.
+# This is the altitude-capability chart, not the Table 22 cruise rows.
+OEI_CAPABILITY_ALTITUDE_FT = 12_300.0
+OEI_CAPABILITY_MASS_KG = 60_000.0
+OEI_CAPABILITY_RESIDUAL_CLIMB_FPM = 100.0
+OEI_CAPABILITY_DELTA_ISA_K = 10.0
+
+
+def calibrate_max_continuous(variant: str = "corrected", aircraft: Aircraft | None = None) -> float:
+    """Max-continuous over max-cruise thrust ratio that reproduces the manual's OEI altitude
+    capability (used by variants whose OEI rating is max continuous)."""
+    from scipy.optimize import brentq
+
+    from oei_advisor.perf.atmosphere import FT_TO_M
+    from oei_advisor.perf.envelope import ceiling_m
+    from oei_advisor.perf.model import EngineOut
+
+    aircraft = aircraft or load_aircraft()
+
+    def error(ratio: float) -> float:
+        tuned = replace(aircraft, propulsion=replace(aircraft.propulsion,
+                                                     max_continuous_over_cruise=ratio))
+        model = PerformanceModel(tuned, variant)
+        h = ceiling_m(model, OEI_CAPABILITY_MASS_KG, EngineOut.RIGHT,
+                      OEI_CAPABILITY_RESIDUAL_CLIMB_FPM * FT_TO_M / 60.0,
+                      OEI_CAPABILITY_DELTA_ISA_K)
+        return h / FT_TO_M - OEI_CAPABILITY_ALTITUDE_FT
+
+    return float(brentq(error, 1.0, 1.3, xtol=1e-4)) if error(1.0) < 0 else \
+        float(brentq(error, 0.7, 1.0, xtol=1e-4))

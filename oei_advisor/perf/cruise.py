@@ -145,6 +145,20 @@ class Optimum:
     bound_limited: str       # "", "low" or "high": the optimum sits on an envelope bound
 
 
+def _parabolic_vertex(x: np.ndarray, y: np.ndarray, i: int) -> float:
+    """Vertex of the parabola through (x, y)[i-1:i+2], clamped to that bracket."""
+    if i == 0 or i == len(x) - 1:
+        return float(x[i])
+    x0, x1, x2 = x[i - 1:i + 2]
+    y0, y1, y2 = y[i - 1:i + 2]
+    denom = (x0 - x1) * (x0 - x2) * (x1 - x2)
+    a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / denom
+    b = (x2**2 * (y0 - y1) + x1**2 * (y2 - y0) + x0**2 * (y1 - y2)) / denom
+    if a >= 0:
+        return float(x1)
+    return float(np.clip(-b / (2 * a), x0, x2))
+
+
 def usable_speed_range(envelope: SpeedEnvelope, model: PerformanceModel) -> tuple[float, float]:
     """[lowest usable, highest sustainable] Mach; (nan, nan) when level flight is impossible."""
     if not envelope.level_flight_possible:
@@ -161,9 +175,10 @@ def optimum(model: PerformanceModel, objective: Objective, altitude_m: float,
             engine_out: EngineOut = EngineOut.NONE,
             schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
             envelope: SpeedEnvelope | None = None, perf_factor: float = 1.0,
-            n_grid: int = 40) -> Optimum:
-    """Best-range or best-endurance Mach within the usable speed range (grid, then bounded
-    scipy refinement around the best grid point)."""
+            n_grid: int = 40, refine: bool = True) -> Optimum:
+    """Best-range or best-endurance Mach within the usable speed range: a grid, then a bounded
+    scipy refinement around the best grid point (``refine``), or, for the on-board advisor's
+    hot path, the vertex of the parabola through the best grid point and its neighbours."""
     env = envelope or speed_envelope(model, altitude_m, mass_initial_kg, engine_out)
     lo, hi = usable_speed_range(env, model)
     if not np.isfinite(lo):
@@ -183,9 +198,12 @@ def optimum(model: PerformanceModel, objective: Objective, altitude_m: float,
     values = score(evaluate(grid))
     i = int(np.nanargmax(values))
     a, b = grid[max(i - 1, 0)], grid[min(i + 1, n_grid - 1)]
-    best = minimize_scalar(lambda x: -float(score(evaluate(x))), bounds=(a, b), method="bounded",
-                           options={"xatol": 1e-4})
-    mach = float(best.x) if -best.fun >= values[i] else float(grid[i])
+    if refine:
+        best = minimize_scalar(lambda x: -float(score(evaluate(x))), bounds=(a, b),
+                               method="bounded", options={"xatol": 1e-4})
+        mach = float(best.x) if -best.fun >= values[i] else float(grid[i])
+    else:
+        mach = _parabolic_vertex(grid, values, i)
     res = evaluate(mach)
     tol = 2e-3
     limited = "low" if mach - lo < tol else ("high" if hi - mach < tol else "")

@@ -7,13 +7,15 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.optimize import brentq
 
 from oei_advisor.perf.atmosphere import G0_MPS2, Atmosphere, isa
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 
 MACH_FLOOR = 0.10                  # lowest Mach the sweeps consider
+VMCA_GRID_POINTS = 341
 CEILING_SEARCH_M = (0.0, 13_000.0)
+CEILING_LEVELS = 14
+CEILING_MACH_POINTS = 48
 
 
 @dataclass(frozen=True)
@@ -85,7 +87,7 @@ def vmca_lateral_tas_mps(model: PerformanceModel, altitude_m: float, mass_kg: fl
     if engine_out is EngineOut.NONE:
         return float("nan")
     atm = isa(altitude_m)
-    grid = np.linspace(0.05, 0.9, 86)
+    grid = np.linspace(0.05, 0.9, VMCA_GRID_POINTS)
     excess = _control_excess(model, grid, altitude_m, mass_kg, engine_out, bank_rad, atm)
     ok = excess <= 0
     if not ok.any():
@@ -93,9 +95,11 @@ def vmca_lateral_tas_mps(model: PerformanceModel, altitude_m: float, mass_kg: fl
     first = int(np.argmax(ok))
     if first == 0:
         return float(grid[0] * atm.speed_of_sound_mps)
-    root = brentq(lambda m: float(_control_excess(model, m, altitude_m, mass_kg, engine_out,
-                                                  bank_rad, atm)), grid[first - 1], grid[first],
-                  xtol=1e-5)
+    # the control excess is smooth in Mach: linear interpolation on the fine grid is within
+    # 1e-4 Mach of a brentq root (checked in test_envelope)
+    m0, m1 = grid[first - 1], grid[first]
+    e0, e1 = excess[first - 1], excess[first]
+    root = m0 + (m1 - m0) * e0 / (e0 - e1)
     return float(root * atm.speed_of_sound_mps)
 
 
@@ -143,9 +147,10 @@ def speed_envelope(model: PerformanceModel, altitude_m: float, mass_kg: float,
 
 
 def max_excess_thrust_n(model: PerformanceModel, altitude_m: float, mass_kg: float,
-                        engine_out: EngineOut, n_grid: int = 60) -> tuple[float, float]:
+                        engine_out: EngineOut, n_grid: int = 60,
+                        delta_isa_k: float = 0.0) -> tuple[float, float]:
     """Largest thrust-minus-drag over Mach at one altitude, and the Mach where it occurs."""
-    atm = isa(altitude_m)
+    atm = isa(altitude_m, delta_isa_k)
     stall = float(stall_tas_mps(model, altitude_m, mass_kg) / atm.speed_of_sound_mps)
     grid = np.linspace(max(stall, MACH_FLOOR), model.variant.sweep_max_mach, n_grid)
     excess = model.level_flight(grid, altitude_m, mass_kg, engine_out, atm=atm).excess_thrust_n
@@ -154,27 +159,37 @@ def max_excess_thrust_n(model: PerformanceModel, altitude_m: float, mass_kg: flo
 
 
 def ceiling_m(model: PerformanceModel, mass_kg: float, engine_out: EngineOut = EngineOut.NONE,
-              residual_climb_mps: float = 0.0) -> float:
+              residual_climb_mps: float = 0.0, delta_isa_k: float = 0.0) -> float:
     """Highest pressure altitude at which level flight (plus an optional residual rate of climb,
     e.g. 100 ft/min as in the flight manual's OEI altitude capability) can be sustained.
     Returns 0 when even sea level cannot be held (a -inf would hide the reason)."""
     weight = mass_kg * G0_MPS2
 
-    def margin(h: float) -> float:
-        excess, mach = max_excess_thrust_n(model, h, mass_kg, engine_out)
-        v = mach * float(isa(h).speed_of_sound_mps)
-        return excess - weight * residual_climb_mps / v
+    def margins(levels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Best excess thrust (less the residual-climb force) at each level, and its Mach."""
+        atm = isa(levels[:, None], delta_isa_k)
+        stall = stall_tas_mps(model, levels, mass_kg) / atm.speed_of_sound_mps[:, 0]
+        frac = np.linspace(0.0, 1.0, CEILING_MACH_POINTS)
+        lo = np.maximum(stall, MACH_FLOOR)[:, None]
+        mach = lo + (model.variant.sweep_max_mach - lo) * frac[None, :]
+        lf = model.level_flight(mach, levels[:, None], mass_kg, engine_out, atm=atm)
+        margin = lf.excess_thrust_n - weight * residual_climb_mps / lf.tas_mps
+        best = np.argmax(margin, axis=1)
+        rows = np.arange(levels.size)
+        return margin[rows, best], mach[rows, best]
 
     lo, hi = CEILING_SEARCH_M
-    if margin(lo) < 0:
-        return 0.0
-    if margin(hi) >= 0:
-        return hi
-    # coarse bracket first (the margin is smooth and decreasing), then brentq
-    levels = np.linspace(lo, hi, 14)
-    values = [margin(h) for h in levels]
-    k = next(i for i, v in enumerate(values) if v < 0)
-    return float(brentq(margin, levels[k - 1], levels[k], xtol=5.0))
+    for _ in range(3):                       # coarse, then two zooms around the crossing
+        levels = np.linspace(lo, hi, CEILING_LEVELS)
+        values, _ = margins(levels)
+        if values[0] < 0:
+            return float(lo) if lo > CEILING_SEARCH_M[0] else 0.0
+        if values[-1] >= 0:
+            return float(hi)
+        k = int(np.argmax(values < 0))
+        lo, hi = levels[k - 1], levels[k]
+    v0, v1 = margins(np.array([lo, hi]))[0]
+    return float(lo + (hi - lo) * v0 / (v0 - v1))
 
 
 @dataclass(frozen=True)
@@ -185,9 +200,11 @@ class DriftDown:
 
 
 def drift_down(model: PerformanceModel, altitude_m: float, mass_kg: float,
-               engine_out: EngineOut, residual_climb_mps: float = 0.0) -> DriftDown:
+               engine_out: EngineOut, residual_climb_mps: float = 0.0,
+               ceiling: float | None = None) -> DriftDown:
     """Whether the present altitude can be held; if not, where to level off and how fast."""
-    ceiling = ceiling_m(model, mass_kg, engine_out, residual_climb_mps)
+    if ceiling is None:
+        ceiling = ceiling_m(model, mass_kg, engine_out, residual_climb_mps)
     if altitude_m <= ceiling:
         return DriftDown(True, float("nan"), float("nan"))
     _, mach = max_excess_thrust_n(model, ceiling, mass_kg, engine_out)

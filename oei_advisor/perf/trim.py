@@ -9,6 +9,7 @@ and the right engine's windmilling drag both yawing the nose right: N_T > 0.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -85,6 +86,15 @@ def lateral_matrix(a: AeroData) -> np.ndarray:
     ])
 
 
+@functools.lru_cache(maxsize=32)
+def _inverse(a: AeroData, mode: str) -> np.ndarray:
+    """Inverse of the Eq. 20 matrix (bank given) or of its roll/yaw block (β given)."""
+    if mode == "bank":
+        return np.linalg.inv(lateral_matrix(a))
+    return np.linalg.inv(np.array([[a.cl_delta_a_per_rad, a.cl_delta_r_per_rad],
+                                   [a.cn_delta_a_per_rad, a.cn_delta_r_per_rad]]))
+
+
 def lateral_trim(
     a: AeroData,
     weight_over_qs: ArrayLike,
@@ -107,18 +117,15 @@ def lateral_trim(
     if bank_rad is not None:
         phi = np.asarray(bank_rad, dtype=float)
         rhs = np.stack(np.broadcast_arrays(-w * np.sin(phi), -cl_t, -cn_t), axis=-1)
-        inv = np.linalg.inv(lateral_matrix(a))
-        x = rhs @ inv.T
+        x = rhs @ _inverse(a, "bank").T
         beta, da, dr = x[..., 0], x[..., 1], x[..., 2]
         phi = np.broadcast_to(phi, beta.shape)
     else:
         beta = np.asarray(sideslip_rad, dtype=float)
         # roll and yaw rows give δa, δr; the side-force row then gives sin φ
-        m = np.array([[a.cl_delta_a_per_rad, a.cl_delta_r_per_rad],
-                      [a.cn_delta_a_per_rad, a.cn_delta_r_per_rad]])
         rhs = np.stack(np.broadcast_arrays(-cl_t - a.cl_beta_per_rad * beta,
                                            -cn_t - a.cn_beta_per_rad * beta), axis=-1)
-        x = rhs @ np.linalg.inv(m).T
+        x = rhs @ _inverse(a, "zero_sideslip").T
         da, dr = x[..., 0], x[..., 1]
         side = a.cy_beta_per_rad * beta + a.cy_delta_a_per_rad * da + a.cy_delta_r_per_rad * dr
         phi = np.arcsin(np.clip(-side / np.maximum(w, 1e-9), -1.0, 1.0))

@@ -1,0 +1,113 @@
+"""Everything the model says about one flight condition: envelope, ceiling and drift-down,
+both optima, trim and the preferred turn. One call = one advisory's worth of physics."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from oei_advisor.perf.atmosphere import isa
+from oei_advisor.perf.cruise import Objective, Optimum, Schedule, optimum
+from oei_advisor.perf.envelope import (
+    DriftDown,
+    SpeedEnvelope,
+    ceiling_m,
+    drift_down,
+    speed_envelope,
+)
+from oei_advisor.perf.model import EngineOut, LevelFlight, PerformanceModel
+from oei_advisor.perf.turning import TurnRecommendation, preferred_turn
+
+DEFAULT_TURN_BANK_RAD = math.radians(20.0)
+
+
+@dataclass(frozen=True)
+class TrimState:
+    """Trim at one speed (scalars), with the limit check."""
+
+    mach: float
+    tas_mps: float
+    rudder_rad: float
+    aileron_rad: float
+    elevator_rad: float
+    bank_rad: float
+    angle_of_attack_rad: float
+    sideslip_rad: float
+    trim_drag_fraction: float
+    drag_n: float
+    fuel_flow_kgps: float
+    limiting_surface: str            # "" when every surface is within its limit
+
+    @property
+    def feasible(self) -> bool:
+        return self.limiting_surface == ""
+
+
+def trim_state(model: PerformanceModel, lf: LevelFlight) -> TrimState:
+    lim = model.aircraft.limits
+    checks = (("rudder", float(lf.rudder_rad), lim.rudder_rad),
+              ("aileron", float(lf.aileron_rad), lim.aileron_rad),
+              ("elevator", float(lf.elevator_rad), lim.elevator_rad),
+              ("angle_of_attack", float(lf.angle_of_attack_rad), lim.angle_of_attack_rad))
+    worst = max(checks, key=lambda c: abs(c[1]) / c[2])
+    limiting = worst[0] if abs(worst[1]) > worst[2] else ""
+    return TrimState(float(lf.mach), float(lf.tas_mps), float(lf.rudder_rad),
+                     float(lf.aileron_rad), float(lf.elevator_rad), float(lf.bank_rad),
+                     float(lf.angle_of_attack_rad), float(lf.sideslip_rad),
+                     float(lf.trim_drag_fraction), float(lf.drag_n), float(lf.fuel_flow_kgps),
+                     limiting)
+
+
+@dataclass(frozen=True)
+class PointAnalysis:
+    altitude_m: float
+    mass_kg: float
+    usable_fuel_kg: float
+    engine_out: EngineOut
+    envelope: SpeedEnvelope
+    ceiling_m: float
+    drift_down: DriftDown
+    best_range: Optimum
+    best_endurance: Optimum
+    trim: TrimState | None
+    turn: TurnRecommendation
+
+
+def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
+                  engine_out: EngineOut = EngineOut.NONE, *, usable_fuel_kg: float | None = None,
+                  mach: float | None = None, turn_bank_rad: float = DEFAULT_TURN_BANK_RAD,
+                  schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
+                  perf_factor: float = 1.0, residual_climb_mps: float = 0.0) -> PointAnalysis:
+    """Envelope + ceiling/drift-down + both optima + trim + turn at one condition.
+
+    ``usable_fuel_kg`` is the fuel to burn (above the reserve); by default the fuel the mass
+    allows above the max zero-fuel mass, capped at the tank capacity, less the reserve fraction.
+    The trim and turn are evaluated at ``mach`` (default: the best-range Mach, or the
+    drift-down speed when the altitude cannot be held).
+    """
+    ac = model.aircraft
+    if usable_fuel_kg is None:
+        fuel = min(ac.mass.fuel_capacity_kg, max(mass_kg - ac.mass.max_zero_fuel_kg, 0.0))
+        usable_fuel_kg = fuel * (1.0 - ac.mass.reserve_fuel_fraction)
+    mass_final = max(mass_kg - usable_fuel_kg, 1.0)
+    env = speed_envelope(model, altitude_m, mass_kg, engine_out)
+    ceiling = ceiling_m(model, mass_kg, engine_out, residual_climb_mps)
+    dd = drift_down(model, altitude_m, mass_kg, engine_out, residual_climb_mps, ceiling)
+    best_r = optimum(model, Objective.RANGE, altitude_m, mass_kg, mass_final, engine_out,
+                     schedule, env, perf_factor, refine=False)
+    best_e = optimum(model, Objective.ENDURANCE, altitude_m, mass_kg, mass_final, engine_out,
+                     schedule, env, perf_factor, refine=False)
+    if mach is None:
+        mach = best_r.mach if best_r.feasible else (dd.target_mach if not dd.holdable else
+                                                    float("nan"))
+    trim = None
+    turn_mach = mach if np.isfinite(mach) else 0.45
+    if np.isfinite(mach):
+        trim = trim_state(model, model.level_flight(mach, altitude_m, mass_kg, engine_out,
+                                                    atm=isa(altitude_m)))
+    turn = preferred_turn(model, turn_mach, altitude_m, mass_kg, engine_out, turn_bank_rad)
+    return PointAnalysis(altitude_m, mass_kg, usable_fuel_kg, engine_out, env, ceiling, dd,
+                         best_r, best_e, trim, turn)
+
