@@ -1,5 +1,252 @@
-"""oei-perf: placeholder until the physics core lands."""
+"""oei-perf: the physics core from the command line.
+
+    oei-perf tables [--model thesis|corrected] [--json]
+    oei-perf point --alt-ft H --mass-kg M --engine-out none|left|right [--mach M] [--json]
+    oei-perf plot --out DIR [--model ...]
+    oei-perf bench [--repeat N]
+    oei-perf calibrate [--model corrected]
+
+Knots, feet and degrees appear here only, for people; JSON keys are SI with the unit in the name.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from dataclasses import asdict
+from typing import Any
+
+import numpy as np
+
+from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft
+from oei_advisor.perf.atmosphere import FT_TO_M, KT_TO_MPS, NM_TO_M
+from oei_advisor.perf.model import EngineOut, PerformanceModel
+from oei_advisor.perf.point import PointAnalysis, analyse_point
+
+VARIANTS = ("thesis", "corrected")
 
 
-def main() -> int:
+def _finite(x: float) -> float | None:
+    return float(x) if x is not None and math.isfinite(x) else None
+
+
+def _clean(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, float):
+        return _finite(obj)
+    if isinstance(obj, np.generic):
+        return _clean(obj.item())
+    return obj
+
+
+def cmd_tables(args: argparse.Namespace) -> int:
+    from oei_advisor.perf.tables import reproduce
+
+    model = PerformanceModel(load_aircraft(args.aircraft), args.model)
+    rows = reproduce(model)
+    if args.json:
+        print(json.dumps(_clean({"model": args.model, "rows": [r.as_dict() for r in rows]}),
+                         indent=1))
+        return 0
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"Thesis tables reproduced by the '{args.model}' model",
+                  show_lines=False)
+    for col in ("table", "condition", "quantity", "unit"):
+        table.add_column(col)
+    for col in ("model", "thesis", "dev %"):
+        table.add_column(col, justify="right")
+    for r in rows:
+        dev = r.deviation_pct
+        style = "" if not math.isfinite(dev) or abs(dev) <= 5 else (
+            "yellow" if abs(dev) <= 10 else "red")
+        table.add_row(r.table, r.condition, r.quantity, r.unit, f"{r.model:.4g}",
+                      f"{r.thesis:.4g}", f"[{style}]{dev:+.1f}[/]" if style else f"{dev:+.1f}")
+    Console().print(table)
     return 0
+
+
+def point_dict(p: PointAnalysis) -> dict[str, Any]:
+    a = p.envelope.speed_of_sound_mps
+    env = p.envelope
+    out: dict[str, Any] = {
+        "altitude_m": p.altitude_m, "mass_kg": p.mass_kg, "usable_fuel_kg": p.usable_fuel_kg,
+        "engine_out": p.engine_out.value,
+        "stall_tas_mps": env.stall_mach * a, "vmca_tas_mps": env.vmca_mach * a,
+        "min_level_tas_mps": env.min_level_mach * a, "max_level_tas_mps": env.max_level_mach * a,
+        "max_level_capped_by_sweep": env.max_level_capped,
+        "ceiling_m": p.ceiling_m, "altitude_holdable": p.drift_down.holdable,
+        "driftdown_altitude_m": p.drift_down.target_altitude_m,
+        "driftdown_mach": p.drift_down.target_mach,
+    }
+    for name, opt in (("best_range", p.best_range), ("best_endurance", p.best_endurance)):
+        out[name] = {"mach": opt.mach, "tas_mps": opt.tas_mps, "range_m": opt.range_m,
+                     "endurance_s": opt.endurance_s,
+                     "specific_range_mpkg": opt.specific_range_mpkg,
+                     "fuel_flow_kgps": opt.fuel_flow_kgps, "on_envelope_bound": opt.bound_limited}
+    out["trim"] = asdict(p.trim) if p.trim else None
+    t = p.turn
+    out["turn"] = {"preferred_side": t.preferred.name.lower(), "reason": t.reason,
+                   "left": {k: (v.name.lower() if hasattr(v, "name") else v)
+                            for k, v in asdict(t.left).items()},
+                   "right": {k: (v.name.lower() if hasattr(v, "name") else v)
+                             for k, v in asdict(t.right).items()}}
+    return _clean(out)
+
+
+def cmd_point(args: argparse.Namespace) -> int:
+    model = PerformanceModel(load_aircraft(args.aircraft), args.model)
+    p = analyse_point(model, args.alt_ft * FT_TO_M, args.mass_kg, EngineOut(args.engine_out),
+                      usable_fuel_kg=args.usable_fuel_kg, mach=args.mach,
+                      turn_bank_rad=math.radians(args.turn_bank_deg))
+    if args.json:
+        print(json.dumps(point_dict(p), indent=1))
+        return 0
+    from rich.console import Console
+    from rich.table import Table
+
+    a = p.envelope.speed_of_sound_mps
+    con = Console()
+
+    def kt(mach: float) -> str:
+        return "—" if not math.isfinite(mach) else f"M{mach:.3f}  {mach * a / KT_TO_MPS:5.0f} KTAS"
+
+    t = Table(title=f"{args.alt_ft:.0f} ft, {args.mass_kg:.0f} kg, engine out: "
+              f"{args.engine_out}  ({args.model} model)", show_header=False)
+    t.add_column("")
+    t.add_column("")
+    env = p.envelope
+    t.add_row("Vstall", kt(env.stall_mach))
+    t.add_row("Vmca", kt(env.vmca_mach))
+    t.add_row("Vmin (T = D)", kt(env.min_level_mach))
+    t.add_row("Vmax (T = D)", kt(env.max_level_mach) + ("  (sweep cap)" if env.max_level_capped
+                                                        else ""))
+    t.add_row("ceiling", f"{p.ceiling_m / FT_TO_M:,.0f} ft")
+    t.add_row("altitude holdable", "yes" if p.drift_down.holdable else
+              f"NO: drift down to {p.drift_down.target_altitude_m / FT_TO_M:,.0f} ft at "
+              f"{kt(p.drift_down.target_mach)}")
+    for name, o in (("best range", p.best_range), ("best endurance", p.best_endurance)):
+        if not o.feasible:
+            t.add_row(name, "no sustainable speed at this altitude")
+            continue
+        t.add_row(name, f"{kt(o.mach)}   range {o.range_m / NM_TO_M:,.0f} nm   endurance "
+                  f"{o.endurance_s / 3600:.2f} h   SR {o.specific_range_mpkg / NM_TO_M:.4f} nm/kg"
+                  f"   FF {o.fuel_flow_kgps * 3600:,.0f} kg/h")
+    if p.trim:
+        tr = p.trim
+        t.add_row(f"trim at {kt(tr.mach)}",
+                  f"rudder {math.degrees(tr.rudder_rad):+.2f}°  aileron "
+                  f"{math.degrees(tr.aileron_rad):+.2f}°  elevator "
+                  f"{math.degrees(tr.elevator_rad):+.2f}°  bank {math.degrees(tr.bank_rad):+.2f}°"
+                  f"  AoA {math.degrees(tr.angle_of_attack_rad):.2f}°  sideslip "
+                  f"{math.degrees(tr.sideslip_rad):+.2f}°")
+        t.add_row("trim drag", f"{100 * tr.trim_drag_fraction:.1f} % of clean drag" +
+                  (f"   LIMIT: {tr.limiting_surface}" if tr.limiting_surface else ""))
+    t.add_row("preferred turn", f"{p.turn.preferred.name}: {p.turn.reason}")
+    con.print(t)
+    return 0
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    from oei_advisor.cli.plots import write_all
+
+    aircraft = load_aircraft(args.aircraft)
+    for path in write_all(aircraft, args.out, args.model):
+        print(path)
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    import time
+
+    model = PerformanceModel(load_aircraft(args.aircraft), args.model)
+    h = 10_000 * FT_TO_M
+    for eo in (EngineOut.NONE, EngineOut.RIGHT):
+        analyse_point(model, h, 60_000.0, eo)        # warm-up
+        times = []
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            analyse_point(model, h, 60_000.0, eo)
+            times.append(time.perf_counter() - t0)
+        ms = np.array(times) * 1e3
+        print(f"full advisory computation ({args.model}, 10,000 ft, 60 t, engine out "
+              f"{eo.value:5}): median {np.median(ms):.2f} ms, p99 {np.percentile(ms, 99):.2f} ms"
+              f" over {args.repeat} runs")
+    return 0
+
+
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    from oei_advisor.perf.calibration import calibrate, calibrate_max_continuous
+
+    aircraft = load_aircraft(args.aircraft)
+    cal = calibrate(args.model, aircraft)
+    print(f"variant {args.model}, fitted on thesis Table 21 (AEO manual rows):")
+    print(f"  sfc_correction_factor: {cal.sfc_correction_factor:.4f}")
+    print(f"  sfc_theta_exponent:    {cal.sfc_theta_exponent:.4f}")
+    print(f"  drag_divergence_mach:  {cal.drag_divergence_mach:.4f}")
+    print("  residuals log(model/manual): " + ", ".join(f"{r:+.4f}" for r in cal.residuals))
+    ratio = calibrate_max_continuous(args.model, aircraft)
+    print(f"  max_continuous_over_cruise: {ratio:.4f}  (manual OEI altitude capability)")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="oei-perf", description=__doc__.split("\n")[0])
+    p.add_argument("--aircraft", default=None, help="aircraft YAML (default: bundled B737-300)")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    def model_arg(sp: argparse.ArgumentParser, default: str = "corrected") -> None:
+        sp.add_argument("--model", choices=VARIANTS, default=default)
+
+    s = sub.add_parser("tables", help="every reproduced thesis table beside the thesis value")
+    model_arg(s)
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=cmd_tables)
+
+    s = sub.add_parser("point", help="envelope, optima, trim and turn at one condition")
+    model_arg(s)
+    s.add_argument("--alt-ft", type=float, required=True)
+    s.add_argument("--mass-kg", type=float, required=True)
+    s.add_argument("--engine-out", choices=[e.value for e in EngineOut], default="none")
+    s.add_argument("--mach", type=float, default=None, help="speed for trim and turn")
+    s.add_argument("--usable-fuel-kg", type=float, default=None)
+    s.add_argument("--turn-bank-deg", type=float, default=20.0)
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=cmd_point)
+
+    s = sub.add_parser("plot", help="PNG figures to compare with the thesis's")
+    model_arg(s)
+    s.add_argument("--out", required=True)
+    s.set_defaults(func=cmd_plot)
+
+    s = sub.add_parser("bench", help="time one full advisory computation")
+    model_arg(s)
+    s.add_argument("--repeat", type=int, default=200)
+    s.set_defaults(func=cmd_bench)
+
+    s = sub.add_parser("calibrate", help="refit a variant's calibration on the AEO manual data")
+    model_arg(s)
+    s.set_defaults(func=cmd_calibrate)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except AircraftDataError as exc:
+        print(f"oei-perf: aircraft data error: {exc}", file=sys.stderr)
+        return 2
+    except (ValueError, OSError) as exc:
+        print(f"oei-perf: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
