@@ -6,7 +6,11 @@ import numpy as np
 import pytest
 
 from oei_advisor.perf.atmosphere import (
-    FT_TO_M, cas_from_mach, isa, mach_from_cas, pressure_altitude_from_pressure,
+    FT_TO_M,
+    cas_from_mach,
+    isa,
+    mach_from_cas,
+    pressure_altitude_from_pressure,
 )
 from oei_advisor.perf.model import PerformanceModel
 

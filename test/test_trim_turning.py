@@ -11,8 +11,12 @@ import pytest
 from oei_advisor.perf.atmosphere import FT_TO_M
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.trim import (
-    aileron_for_zero_roll_rad, lateral_matrix, lateral_trim, longitudinal_trim,
-    max_sideslip_rad, rudder_for_sideslip_rad,
+    aileron_for_zero_roll_rad,
+    lateral_matrix,
+    lateral_trim,
+    longitudinal_trim,
+    max_sideslip_rad,
+    rudder_for_sideslip_rad,
 )
 from oei_advisor.perf.turning import TurnSide, coordinated_turn_controls, preferred_turn
 
