@@ -4,4 +4,4 @@ uint8 DEGRADED=1   # computed, but an input is questionable (reason says which)
 uint8 INVALID=2    # not computed or not to be used (reason says why)
 
 uint8 validity
-string reason      # human-readable reason; empty when VALID
+string reason      # in words: why DEGRADED/INVALID; for VALID, notes for the crew (may be empty)

@@ -43,8 +43,14 @@ float64 vmca_tas_mps
 float64 min_level_tas_mps             # Vmin: thrust available = drag, low-speed side
 float64 max_level_tas_mps             # Vmax: thrust available = drag, high-speed side
 
+# the loiter question, with all engines operating: would shutting one engine down now help?
+float64 one_engine_out_best_endurance_s   # predicted best endurance after a shutdown (NaN if OEI)
+float64 shutdown_endurance_gain_fraction  # (OEI best endurance / AEO best endurance) - 1
+bool shutdown_altitude_holdable           # the present altitude can be held on one engine
+
 # altitude capability
 float64 ceiling_pressure_altitude_m   # with the operative engines, at the present mass
 bool altitude_holdable
 float64 driftdown_pressure_altitude_m # NaN when the present altitude can be held
 float64 driftdown_tas_mps             # NaN when the present altitude can be held
+float64 best_glide_tas_mps            # both engines out only: speed of best lift/drag, else NaN

@@ -125,12 +125,14 @@ class PerformanceModel:
         bank_rad: ArrayLike | None = None,
         load_factor: ArrayLike = 1.0,
         live_thrust_n: ArrayLike | None = None,
+        zero_sideslip: bool = False,
     ) -> LevelFlight:
         """Steady level flight (Eq. 13, 6, 19, 20-22, 27 and 5).
 
         With one engine out the lateral trim follows the variant: a bank of the configured
         angle toward the live engine (``bank`` mode) or zero sideslip. ``bank_rad`` overrides
-        the bank (then β is solved). ``load_factor`` > 1 gives the lift of a level turn.
+        the bank (then β is solved); ``zero_sideslip`` forces β = 0 (then φ is solved).
+        ``load_factor`` > 1 gives the lift of a level turn.
         ``live_thrust_n`` fixes the live engine's thrust for the yawing moment (Vmca studies);
         by default it equals the drag.
         """
@@ -164,7 +166,8 @@ class PerformanceModel:
                     np.asarray(live_thrust_n, dtype=float)
                 yaw = thrust_yawing_moment_nm(thrust, drag_wm_physical, self.engine_arm_m,
                                               engine_out.dead_side_sign)    # Eq. 22
-                lat = self._lateral(w_over_qs, yaw / qsb, engine_out, bank_rad)  # Eq. 20
+                lat = self._lateral(w_over_qs, yaw / qsb, engine_out, bank_rad,
+                                    zero_sideslip)  # Eq. 20
                 ctrl = self.aero.control_drag(lat.aileron_rad, lat.rudder_rad,
                                               lat.side_force_coefficient)    # Eq. 2, 3
                 drag_ctrl = q * s * ctrl.total                               # Eq. 27
@@ -197,8 +200,10 @@ class PerformanceModel:
             yawing_moment_nm=np.broadcast_to(yaw, zeros.shape),
         )
 
-    def _lateral(self, w_over_qs, cn_t, engine_out: EngineOut, bank_rad):
+    def _lateral(self, w_over_qs, cn_t, engine_out: EngineOut, bank_rad, zero_sideslip=False):
         a = self.aircraft.aero
+        if zero_sideslip:
+            return lateral_trim(a, w_over_qs, cn_t, sideslip_rad=0.0)
         if bank_rad is not None:
             return lateral_trim(a, w_over_qs, cn_t, bank_rad=bank_rad)
         if self.variant.lateral_trim_mode == "bank":

@@ -1,0 +1,76 @@
+"""Which engine is out: the running flag, cross-checked against N1 and fuel flow.
+
+A disagreement between the three is reported, never guessed away: the advisor then refuses to
+pick a configuration and says which engine and which signals disagree.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from oei_advisor.advisor.inputs import SIDE_LEFT, SIDE_RIGHT, EngineStateInput
+from oei_advisor.perf.model import EngineOut
+
+# A lit CFM56 idles at about 20 % N1 on the ground and much higher in flight; a windmilling fan
+# turns at roughly 5-20 % N1 in cruise. Flight idle fuel flow is ≈ 0.1 kg/s.
+N1_RUNNING_MIN = 0.30
+FUEL_FLOW_RUNNING_MIN_KGPS = 0.03
+
+
+@dataclass(frozen=True)
+class EngineAssessment:
+    engine_out: EngineOut | None       # None: no consistent single configuration
+    operative: tuple[bool, ...]        # per engine, as judged
+    all_out: bool
+    problems: tuple[str, ...]          # contradictions, in words
+
+    @property
+    def consistent(self) -> bool:
+        return not self.problems
+
+
+def _name(index: int, side: int) -> str:
+    return f"engine {index} ({'left' if side == SIDE_LEFT else 'right'})"
+
+
+def assess_engines(state: EngineStateInput, engine_count: int = 2) -> EngineAssessment:
+    problems: list[str] = []
+    if len(state.engines) != engine_count:
+        return EngineAssessment(None, (), False, (
+            f"engine_state lists {len(state.engines)} engines, the aircraft has {engine_count}",))
+    sides = sorted(e.side for e in state.engines)
+    if sides != [SIDE_LEFT, SIDE_RIGHT]:
+        problems.append(f"engine sides {sides} are not one left and one right")
+    operative: list[bool] = []
+    for e in state.engines:
+        name = _name(e.index, e.side)
+        if not (math.isfinite(e.n1_fraction) and math.isfinite(e.fuel_flow_kgps)):
+            problems.append(f"{name}: N1 or fuel flow is not a number")
+            operative.append(False)
+            continue
+        if e.n1_fraction < 0 or e.fuel_flow_kgps < 0:
+            problems.append(f"{name}: negative N1 or fuel flow")
+            operative.append(False)
+            continue
+        n1_says = e.n1_fraction >= N1_RUNNING_MIN
+        ff_says = e.fuel_flow_kgps >= FUEL_FLOW_RUNNING_MIN_KGPS
+        if e.running == n1_says == ff_says:
+            operative.append(e.running)
+            continue
+        operative.append(e.running)
+        problems.append(
+            f"{name}: running flag says {'running' if e.running else 'not running'} but N1 is "
+            f"{100 * e.n1_fraction:.0f} % and fuel flow {e.fuel_flow_kgps:.3f} kg/s")
+    if problems:
+        return EngineAssessment(None, tuple(operative), False, tuple(problems))
+    by_side = {e.side: op for e, op in zip(state.engines, operative, strict=True)}
+    if by_side[SIDE_LEFT] and by_side[SIDE_RIGHT]:
+        out = EngineOut.NONE
+    elif by_side[SIDE_LEFT]:
+        out = EngineOut.RIGHT
+    elif by_side[SIDE_RIGHT]:
+        out = EngineOut.LEFT
+    else:
+        return EngineAssessment(None, tuple(operative), True, ())
+    return EngineAssessment(out, tuple(operative), False, ())
