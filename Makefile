@@ -42,7 +42,7 @@ $(STAMP)/package: $(STAMP)/msgs setup.py setup.cfg package.xml
 	$(PY) -m pip install --quiet --no-input --no-deps --no-build-isolation -e .
 	@# setup.cfg puts console scripts in lib/oei_advisor (where `ros2 run` looks on a ROS
 	@# install); link them into the venv's bin/ as well.
-	@for f in $(VENV)/lib/oei_advisor/*; do ln -sf ../lib/oei_advisor/$$(basename $$f) $(VENV)/bin/; done
+	@for f in $(VENV)/lib/oei_advisor/oei-*; do ln -sf ../lib/oei_advisor/$$(basename $$f) $(VENV)/bin/; done
 	@touch $@
 
 test: setup

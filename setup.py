@@ -27,6 +27,8 @@ setup(
     entry_points={
         "console_scripts": [
             "oei-perf = oei_advisor.cli.perf:main",
+            "oei-advisor-node = oei_advisor.nodes.advisor_node:main",
+            "advisor = oei_advisor.nodes.advisor_node:main",
         ],
     },
 )

@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
-from oei_advisor.advisor.inputs import SIDE_LEFT, SIDE_RIGHT, AirDataInput, EngineInput, \
-    EngineStateInput
+from oei_advisor.advisor.inputs import (
+    SIDE_LEFT,
+    SIDE_RIGHT,
+    AirDataInput,
+    EngineInput,
+    EngineStateInput,
+)
 
 FT = 0.3048
 

@@ -245,7 +245,7 @@ class Advisor:
         elif assessment.problems:
             engines = DiagnosticEntry("oei_advisor: engines", 2, "; ".join(assessment.problems))
         else:
-            label = "all engines out" if assessment.all_out else \
+            label = "both engines out" if assessment.all_out else \
                 f"engine out: {assessment.engine_out.value}"
             engines = DiagnosticEntry("oei_advisor: engines", 2 if assessment.all_out else 0,
                                       label)
@@ -259,6 +259,7 @@ class Advisor:
                  diagnostics: tuple[DiagnosticEntry, ...], engine_out: EngineOut | None
                  ) -> Advisories:
         status = Status(Validity.INVALID, reason)
+        diagnostics = (*diagnostics, DiagnosticEntry("oei_advisor: advisory", 2, reason))
         return Advisories(
             SpeedAdvice(stamp, status, self.config.objective, self.config.schedule,
                         tuple(operative), self.perf.factor),

@@ -52,6 +52,6 @@ def check_engine_state(state: EngineStateInput, aircraft: Aircraft) -> list[str]
     elif state.fuel_mass_kg > m.fuel_capacity_kg * 1.001:
         problems.append(f"engine_state: fuel mass {state.fuel_mass_kg:.0f} kg is above the "
                         f"capacity {m.fuel_capacity_kg:.0f} kg")
-    if 0 < state.gross_mass_kg and state.fuel_mass_kg > state.gross_mass_kg:
+    if state.gross_mass_kg > 0 and state.fuel_mass_kg > state.gross_mass_kg:
         problems.append("engine_state: fuel mass exceeds gross mass")
     return problems

@@ -1,0 +1,198 @@
+"""advisor node: air_data + engine_state in, advisor/{speed,trim,turn} and /diagnostics out.
+
+A thin adapter around :class:`oei_advisor.advisor.Advisor`: it converts messages, keeps the
+parameters, runs the timer and publishes. All decisions are in the core.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from typing import Any
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from oei_advisor_msgs.msg import AirData, EngineState, SpeedAdvisory, TrimAdvisory, TurnAdvisory
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    ParameterDescriptor,
+    SetParametersResult,
+)
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+)
+
+from oei_advisor.advisor.core import Advisor, AdvisorConfig
+from oei_advisor.advisor.perf_factor import MODES as PERF_FACTOR_MODES
+from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft
+from oei_advisor.nodes.conversions import (
+    advisories_to_msgs,
+    air_data_from_msg,
+    diagnostics_to_msg,
+    engine_state_from_msg,
+    s_to_stamp,
+)
+from oei_advisor.perf.cruise import Objective, Schedule
+
+# Latched advisories: a display that starts late gets the last one at once.
+ADVISORY_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
+                          reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Inputs: best effort matches both reliable and best-effort publishers (sim, ADC adapters).
+INPUT_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
+                       reliability=ReliabilityPolicy.BEST_EFFORT,
+                       durability=DurabilityPolicy.VOLATILE)
+
+OBJECTIVES = {"range": Objective.RANGE, "endurance": Objective.ENDURANCE}
+SCHEDULES = {"constant_altitude_constant_speed": Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
+             "constant_lift_constant_speed": Schedule.CONSTANT_LIFT_CONSTANT_SPEED,
+             "constant_altitude_constant_lift": Schedule.CONSTANT_ALTITUDE_CONSTANT_LIFT}
+VARIANTS = ("corrected", "thesis")
+
+
+def _float_range(lo: float, hi: float) -> list[FloatingPointRange]:
+    return [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
+
+
+# name -> (default, description, extra descriptor fields)
+PARAMETERS: dict[str, tuple[Any, str, dict]] = {
+    "aircraft_file": ("", "aircraft YAML; empty = the bundled B737-300", {"read_only": True}),
+    "model_variant": ("corrected", f"performance model variant: {', '.join(VARIANTS)}",
+                      {"read_only": True}),
+    "objective": ("endurance", "advised objective: range | endurance (applies at the next "
+                  "advisory)", {}),
+    "schedule": ("constant_altitude_constant_speed", "flight schedule: " + ", ".join(SCHEDULES),
+                 {}),
+    "advisory_rate_hz": (1.0, "advisory publication rate", {"floating_point_range":
+                                                             _float_range(0.1, 50.0)}),
+    "staleness_timeout_s": (1.0, "inputs older than this make the advisory invalid",
+                            {"floating_point_range": _float_range(0.05, 60.0)}),
+    "bank_toward_live_engine_deg": (0.0, "bank held toward the live engine for the trim advice; "
+                                    "0 = zero-sideslip trim", {"floating_point_range":
+                                                               _float_range(0.0, 10.0)}),
+    "reserve_fuel_fraction": (0.10, "fraction of tank capacity kept as reserve",
+                              {"floating_point_range": _float_range(0.0, 0.5)}),
+    "turn_bank_deg": (20.0, "bank at which the turn margins are computed",
+                      {"floating_point_range": _float_range(5.0, 45.0)}),
+    "perf_factor_mode": ("estimate", "perf factor: estimate | frozen | fixed", {}),
+    "perf_factor_value": (1.0, "perf factor used in 'fixed' mode",
+                          {"floating_point_range": _float_range(0.7, 1.6)}),
+    "perf_factor_time_constant_s": (30.0, "perf factor filter time constant (input time)",
+                                    {"floating_point_range": _float_range(1.0, 3600.0)}),
+    "frame_id": ("base_link", "frame_id of the advisories' headers", {"read_only": True}),
+}
+
+
+class AdvisorNode(Node):
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("oei_advisor", **kwargs)
+        for name, (default, text, extra) in PARAMETERS.items():
+            self.declare_parameter(name, default, ParameterDescriptor(description=text, **extra))
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        path = self.get_parameter("aircraft_file").value or None
+        variant = self.get_parameter("model_variant").value
+        if variant not in VARIANTS:
+            raise ValueError(f"model_variant must be one of {VARIANTS}, not {variant!r}")
+        self.advisor = Advisor(self._config_from_parameters({}), load_aircraft(path), variant)
+        self.frame_id = self.get_parameter("frame_id").value
+        self.pub_speed = self.create_publisher(SpeedAdvisory, "advisor/speed", ADVISORY_QOS)
+        self.pub_trim = self.create_publisher(TrimAdvisory, "advisor/trim", ADVISORY_QOS)
+        self.pub_turn = self.create_publisher(TurnAdvisory, "advisor/turn", ADVISORY_QOS)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.create_subscription(AirData, "air_data", self._on_air_data, INPUT_QOS)
+        self.create_subscription(EngineState, "engine_state", self._on_engine_state, INPUT_QOS)
+        self.timer = self.create_timer(1.0 / self.get_parameter("advisory_rate_hz").value,
+                                       self.publish_advisories)
+        self.published = 0
+        self.get_logger().info(
+            f"OEI advisor up: {self.advisor.aircraft.name}, model '{variant}', objective "
+            f"{self.get_parameter('objective').value}")
+
+    # -- parameters ------------------------------------------------------------------------
+    def _value(self, overrides: dict[str, Any], name: str) -> Any:
+        return overrides[name] if name in overrides else self.get_parameter(name).value
+
+    def _config_from_parameters(self, overrides: dict[str, Any]) -> AdvisorConfig:
+        v = lambda n: self._value(overrides, n)  # noqa: E731
+        objective, schedule, mode = v("objective"), v("schedule"), v("perf_factor_mode")
+        if objective not in OBJECTIVES:
+            raise ValueError(f"objective must be one of {sorted(OBJECTIVES)}, not {objective!r}")
+        if schedule not in SCHEDULES:
+            raise ValueError(f"schedule must be one of {sorted(SCHEDULES)}, not {schedule!r}")
+        if mode not in PERF_FACTOR_MODES:
+            raise ValueError(f"perf_factor_mode must be one of {PERF_FACTOR_MODES}")
+        return AdvisorConfig(
+            objective=OBJECTIVES[objective], schedule=SCHEDULES[schedule],
+            staleness_timeout_s=float(v("staleness_timeout_s")),
+            bank_toward_live_engine_rad=math.radians(float(v("bank_toward_live_engine_deg"))),
+            reserve_fuel_fraction=float(v("reserve_fuel_fraction")),
+            turn_bank_rad=math.radians(float(v("turn_bank_deg"))),
+            perf_factor_mode=mode, perf_factor_value=float(v("perf_factor_value")),
+            perf_factor_tau_s=float(v("perf_factor_time_constant_s")))
+
+    def _on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
+        overrides = {p.name: p.value for p in params}
+        try:
+            config = self._config_from_parameters(overrides)
+        except ValueError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        if not hasattr(self, "advisor"):          # during declaration
+            return SetParametersResult(successful=True)
+        changes = {f: getattr(config, f) for f in config.__dataclass_fields__}
+        self.advisor.reconfigure(**changes)
+        if "advisory_rate_hz" in overrides:
+            self.timer.cancel()
+            self.destroy_timer(self.timer)
+            self.timer = self.create_timer(1.0 / float(overrides["advisory_rate_hz"]),
+                                           self.publish_advisories)
+        return SetParametersResult(successful=True)
+
+    # -- inputs and outputs ----------------------------------------------------------------
+    def _on_air_data(self, msg: AirData) -> None:
+        self.advisor.update_air_data(air_data_from_msg(msg))
+
+    def _on_engine_state(self, msg: EngineState) -> None:
+        if self.advisor.update_engine_state(engine_state_from_msg(msg)):
+            self.publish_advisories()          # engine configuration changed: at once
+
+    def publish_advisories(self) -> None:
+        now_s = self.get_clock().now().nanoseconds * 1e-9
+        try:
+            result = self.advisor.compute(now_s)
+        except Exception as exc:
+            self.get_logger().error(f"advisor core failed: {exc!r}")
+            return
+        speed, trim, turn = advisories_to_msgs(result, self.frame_id)
+        self.pub_speed.publish(speed)
+        self.pub_trim.publish(trim)
+        self.pub_turn.publish(turn)
+        self.pub_diag.publish(diagnostics_to_msg(result.diagnostics, s_to_stamp(now_s)))
+        self.published += 1
+
+
+def main(argv: list[str] | None = None) -> int:
+    rclpy.init(args=argv if argv is not None else sys.argv)
+    node = None
+    try:
+        node = AdvisorNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (AircraftDataError, ValueError) as exc:
+        print(f"oei-advisor-node: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

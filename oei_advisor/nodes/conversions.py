@@ -1,0 +1,192 @@
+"""Message <-> advisor-core dataclass conversions. The only place that knows both."""
+
+from __future__ import annotations
+
+import math
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from oei_advisor_msgs.msg import (
+    AdvisoryStatus,
+    AirData,
+    EngineState,
+    EngineStatus,
+    SpeedAdvisory,
+    TrimAdvisory,
+    TrimSolution,
+    TurnAdvisory,
+    TurnSideMargins,
+)
+
+from oei_advisor.advisor.core import (
+    Advisories,
+    DiagnosticEntry,
+    OptimumAdvice,
+    SpeedAdvice,
+    Status,
+    TrimAdvice,
+    TurnAdvice,
+)
+from oei_advisor.advisor.inputs import AirDataInput, EngineInput, EngineStateInput
+from oei_advisor.perf.point import TrimState
+from oei_advisor.perf.turning import SideMargins
+
+NAN = float("nan")
+
+
+def stamp_to_s(stamp: Time) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def s_to_stamp(t: float) -> Time:
+    if not math.isfinite(t) or t < 0:
+        return Time()
+    sec = int(t)
+    nanosec = int(round((t - sec) * 1e9))
+    if nanosec >= 1_000_000_000:
+        sec, nanosec = sec + 1, nanosec - 1_000_000_000
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def air_data_from_msg(msg: AirData) -> AirDataInput:
+    return AirDataInput(
+        stamp_s=stamp_to_s(msg.header.stamp), pressure_altitude_m=msg.pressure_altitude_m,
+        mach=msg.mach, true_airspeed_mps=msg.true_airspeed_mps,
+        calibrated_airspeed_mps=msg.calibrated_airspeed_mps,
+        static_pressure_pa=msg.static_pressure_pa, static_temperature_k=msg.static_temperature_k,
+        density_kgpm3=msg.density_kgpm3, angle_of_attack_rad=msg.angle_of_attack_rad,
+        sideslip_rad=msg.sideslip_rad, roll_rad=msg.roll_rad, pitch_rad=msg.pitch_rad,
+        heading_rad=msg.heading_rad, vertical_speed_mps=msg.vertical_speed_mps)
+
+
+def engine_state_from_msg(msg: EngineState) -> EngineStateInput:
+    engines = tuple(EngineInput(e.index, e.side, bool(e.running), e.n1_fraction,
+                                e.fuel_flow_kgps, e.thrust_n, bool(e.windmilling))
+                    for e in msg.engines)
+    return EngineStateInput(stamp_to_s(msg.header.stamp), engines, msg.fuel_mass_kg,
+                            msg.gross_mass_kg)
+
+
+def air_data_to_msg(air: AirDataInput, frame_id: str = "base_link") -> AirData:
+    msg = AirData()
+    msg.header.stamp = s_to_stamp(air.stamp_s)
+    msg.header.frame_id = frame_id
+    for name in AirData.get_fields_and_field_types():
+        if name != "header":
+            setattr(msg, name, float(getattr(air, name)))
+    return msg
+
+
+def engine_state_to_msg(state: EngineStateInput, frame_id: str = "base_link") -> EngineState:
+    msg = EngineState()
+    msg.header.stamp = s_to_stamp(state.stamp_s)
+    msg.header.frame_id = frame_id
+    msg.fuel_mass_kg = float(state.fuel_mass_kg)
+    msg.gross_mass_kg = float(state.gross_mass_kg)
+    msg.engines = [EngineStatus(index=e.index, side=e.side, running=e.running,
+                                n1_fraction=float(e.n1_fraction),
+                                fuel_flow_kgps=float(e.fuel_flow_kgps), thrust_n=float(e.thrust_n),
+                                windmilling=e.windmilling) for e in state.engines]
+    return msg
+
+
+def _status(status: Status) -> AdvisoryStatus:
+    return AdvisoryStatus(validity=int(status.validity), reason=status.reason)
+
+
+def _optimum(msg: SpeedAdvisory, prefix: str, o: OptimumAdvice) -> None:
+    setattr(msg, f"{prefix}_mach", o.mach)
+    setattr(msg, f"{prefix}_tas_mps", o.tas_mps)
+    setattr(msg, f"{prefix}_range_m", o.range_m)
+    setattr(msg, f"{prefix}_endurance_s", o.endurance_s)
+    setattr(msg, f"{prefix}_specific_range_mpkg", o.specific_range_mpkg)
+    setattr(msg, f"{prefix}_fuel_flow_kgps", o.fuel_flow_kgps)
+
+
+def speed_to_msg(s: SpeedAdvice, frame_id: str = "base_link") -> SpeedAdvisory:
+    msg = SpeedAdvisory()
+    msg.header.stamp = s_to_stamp(s.stamp_s)
+    msg.header.frame_id = frame_id
+    msg.status = _status(s.status)
+    msg.objective = int(s.objective.value)
+    msg.schedule = int(s.schedule.value)
+    msg.engine_operative = [bool(x) for x in s.engine_operative]
+    msg.operative_engine_count = sum(1 for x in s.engine_operative if x)
+    msg.perf_factor = float(s.perf_factor)
+    msg.target_mach, msg.target_tas_mps, msg.target_cas_mps = \
+        s.target_mach, s.target_tas_mps, s.target_cas_mps
+    _optimum(msg, "best_range", s.best_range)
+    _optimum(msg, "best_endurance", s.best_endurance)
+    msg.stall_tas_mps, msg.vmca_tas_mps = s.stall_tas_mps, s.vmca_tas_mps
+    msg.min_level_tas_mps, msg.max_level_tas_mps = s.min_level_tas_mps, s.max_level_tas_mps
+    msg.one_engine_out_best_endurance_s = s.one_engine_out_best_endurance_s
+    msg.shutdown_endurance_gain_fraction = s.shutdown_endurance_gain_fraction
+    msg.shutdown_altitude_holdable = bool(s.shutdown_altitude_holdable)
+    msg.ceiling_pressure_altitude_m = s.ceiling_m
+    msg.altitude_holdable = bool(s.altitude_holdable)
+    msg.driftdown_pressure_altitude_m = s.driftdown_altitude_m
+    msg.driftdown_tas_mps = s.driftdown_tas_mps
+    msg.best_glide_tas_mps = s.best_glide_tas_mps
+    return msg
+
+
+def _trim(t: TrimState | None) -> TrimSolution:
+    if t is None:
+        return TrimSolution(tas_mps=NAN, mach=NAN, rudder_rad=NAN, aileron_rad=NAN,
+                            elevator_rad=NAN, bank_rad=NAN, angle_of_attack_rad=NAN,
+                            sideslip_rad=NAN, trim_drag_fraction=NAN, feasible=False,
+                            limiting_surface="")
+    return TrimSolution(tas_mps=t.tas_mps, mach=t.mach, rudder_rad=t.rudder_rad,
+                        aileron_rad=t.aileron_rad, elevator_rad=t.elevator_rad,
+                        bank_rad=t.bank_rad, angle_of_attack_rad=t.angle_of_attack_rad,
+                        sideslip_rad=t.sideslip_rad, trim_drag_fraction=t.trim_drag_fraction,
+                        feasible=t.feasible, limiting_surface=t.limiting_surface)
+
+
+def trim_to_msg(t: TrimAdvice, frame_id: str = "base_link") -> TrimAdvisory:
+    msg = TrimAdvisory(status=_status(t.status), present=_trim(t.present),
+                       advised=_trim(t.advised))
+    msg.header.stamp = s_to_stamp(t.stamp_s)
+    msg.header.frame_id = frame_id
+    return msg
+
+
+def _side(m: SideMargins | None) -> TurnSideMargins:
+    if m is None:
+        return TurnSideMargins(bank_rad=NAN, yawing_moment_to_balance_nm=NAN, rudder_rad=NAN,
+                               aileron_rad=NAN, min_control_tas_mps=NAN, max_bank_rad=NAN,
+                               rudder_margin_rad=NAN)
+    return TurnSideMargins(bank_rad=m.bank_rad,
+                           yawing_moment_to_balance_nm=m.yawing_moment_to_balance_nm,
+                           rudder_rad=m.rudder_rad, aileron_rad=m.aileron_rad,
+                           min_control_tas_mps=m.min_control_tas_mps,
+                           max_bank_rad=m.max_bank_rad, rudder_margin_rad=m.rudder_margin_rad)
+
+
+def turn_to_msg(t: TurnAdvice, frame_id: str = "base_link") -> TurnAdvisory:
+    rec = t.recommendation
+    msg = TurnAdvisory(status=_status(t.status))
+    msg.header.stamp = s_to_stamp(t.stamp_s)
+    msg.header.frame_id = frame_id
+    msg.preferred_side = TurnAdvisory.SIDE_NONE if rec is None else int(rec.preferred.value)
+    msg.left = _side(rec.left if rec else None)
+    msg.right = _side(rec.right if rec else None)
+    msg.reason = rec.reason if rec else t.status.reason
+    return msg
+
+
+def diagnostics_to_msg(entries: tuple[DiagnosticEntry, ...], stamp: Time,
+                       hardware_id: str = "oei_advisor") -> DiagnosticArray:
+    arr = DiagnosticArray()
+    arr.header.stamp = stamp
+    arr.status = [DiagnosticStatus(level=bytes([min(e.level, 2)]), name=e.name,
+                                   message=e.message, hardware_id=hardware_id,
+                                   values=[KeyValue(key=k, value=v) for k, v in e.values])
+                  for e in entries]
+    return arr
+
+
+def advisories_to_msgs(a: Advisories, frame_id: str = "base_link"
+                       ) -> tuple[SpeedAdvisory, TrimAdvisory, TurnAdvisory]:
+    return speed_to_msg(a.speed, frame_id), trim_to_msg(a.trim, frame_id), \
+        turn_to_msg(a.turn, frame_id)

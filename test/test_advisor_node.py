@@ -1,0 +1,217 @@
+"""Issue 4: the advisor node over real DDS, as a separate process (oei-advisor-node)."""
+
+from __future__ import annotations
+
+import math
+import signal
+
+import pytest
+from advisor_inputs import air, engines
+from diagnostic_msgs.msg import DiagnosticArray
+from oei_advisor_msgs.msg import (
+    AdvisoryStatus,
+    AirData,
+    EngineState,
+    SpeedAdvisory,
+    TrimAdvisory,
+    TurnAdvisory,
+)
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import SetParameters
+from ros_harness import LATCHED, SENSOR, Harness, start_process, stop_process
+
+from oei_advisor.nodes.conversions import air_data_to_msg, engine_state_to_msg
+
+pytestmark = pytest.mark.dds
+
+
+class Rig:
+    """The node under test plus a harness that feeds it and records what it says."""
+
+    def __init__(self, *params: str) -> None:
+        args = ["-p", "advisory_rate_hz:=10.0", "-p", "staleness_timeout_s:=1.0"]
+        for p in params:
+            args += ["-p", p]
+        self.proc = start_process("oei-advisor-node", *args)
+        self.h = Harness()
+        n = self.h.node
+        self.pub_air = n.create_publisher(AirData, "air_data", SENSOR)
+        self.pub_eng = n.create_publisher(EngineState, "engine_state", SENSOR)
+        self.speed: list[SpeedAdvisory] = []
+        self.trim: list[TrimAdvisory] = []
+        self.turn: list[TurnAdvisory] = []
+        self.diag: list[DiagnosticArray] = []
+        n.create_subscription(SpeedAdvisory, "advisor/speed", self.speed.append, LATCHED)
+        n.create_subscription(TrimAdvisory, "advisor/trim", self.trim.append, LATCHED)
+        n.create_subscription(TurnAdvisory, "advisor/turn", self.turn.append, LATCHED)
+        n.create_subscription(DiagnosticArray, "/diagnostics", self.diag.append, 10)
+        self.set_params = n.create_client(SetParameters, "/oei_advisor/set_parameters")
+
+    def now(self) -> float:
+        return self.h.node.get_clock().now().nanoseconds * 1e-9
+
+    def feed(self, air_kw: dict | None = None, eng_kw: dict | None = None,
+             stamp_offset_s: float = 0.0) -> float:
+        t = self.now() + stamp_offset_s
+        self.pub_air.publish(air_data_to_msg(air(t, **(air_kw or {}))))
+        self.pub_eng.publish(engine_state_to_msg(engines(t, **(eng_kw or {}))))
+        return t
+
+    def feed_until(self, predicate, timeout_s: float = 20.0, **kw) -> bool:
+        def step() -> bool:
+            self.feed(**kw)
+            self.h.spin_for(0.05)
+            return predicate()
+        return self.h.spin_until(step, timeout_s)
+
+    def latest_after(self, t: float) -> SpeedAdvisory | None:
+        fresh = [m for m in self.speed if m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 >= t]
+        return fresh[-1] if fresh else None
+
+    def close(self) -> int:
+        self.h.close()
+        return stop_process(self.proc)
+
+
+@pytest.fixture
+def rig():
+    r = Rig()
+    yield r
+    assert r.close() == 0, "the node must exit 0 on SIGINT"
+
+
+def valid(m: SpeedAdvisory | None) -> bool:
+    return m is not None and m.status.validity == AdvisoryStatus.VALID
+
+
+def test_publishes_valid_advisories_stamped_with_inputs(rig: Rig) -> None:
+    assert rig.feed_until(lambda: valid(rig.speed[-1] if rig.speed else None), 30.0)
+    t = rig.feed()
+    assert rig.h.spin_until(lambda: valid(rig.latest_after(t)), 5.0)
+    s = rig.latest_after(t)
+    stamp = s.header.stamp.sec + s.header.stamp.nanosec * 1e-9
+    assert stamp == pytest.approx(t, abs=1e-6)          # the inputs' stamp, not the node's
+    assert s.operative_engine_count == 1 and list(s.engine_operative) == [True, False]
+    assert 0.33 <= s.best_endurance_mach <= 0.42
+    assert s.objective == SpeedAdvisory.OBJECTIVE_ENDURANCE
+    assert s.target_mach == pytest.approx(s.best_endurance_mach)
+    assert rig.h.spin_until(lambda: bool(rig.turn) and bool(rig.trim), 5.0)
+    assert rig.turn[-1].preferred_side == TurnAdvisory.SIDE_LEFT
+    assert rig.trim[-1].present.rudder_rad > 0
+    assert rig.h.spin_until(lambda: any(
+        st.name == "oei_advisor: engines" and "engine out: right" in st.message
+        for d in rig.diag for st in d.status), 5.0)
+
+
+def _set(rig: Rig, name: str, value: ParameterValue) -> bool:
+    assert rig.set_params.wait_for_service(timeout_sec=10.0)
+    future = rig.set_params.call_async(SetParameters.Request(
+        parameters=[Parameter(name=name, value=value)]))
+    assert rig.h.spin_until(future.done, 10.0)
+    return future.result().results[0].successful
+
+
+def test_objective_change_at_run_time(rig: Rig) -> None:
+    assert rig.feed_until(lambda: valid(rig.speed[-1] if rig.speed else None), 30.0)
+    assert _set(rig, "objective", ParameterValue(type=ParameterType.PARAMETER_STRING,
+                                                 string_value="range"))
+
+    def switched() -> bool:
+        s = rig.speed[-1]
+        return valid(s) and s.objective == SpeedAdvisory.OBJECTIVE_RANGE
+    assert rig.feed_until(switched, 10.0)
+    s = rig.speed[-1]
+    assert s.target_mach == pytest.approx(s.best_range_mach)
+    # an invalid value is refused with a reason, and nothing changes
+    assert not _set(rig, "objective", ParameterValue(type=ParameterType.PARAMETER_STRING,
+                                                     string_value="speed"))
+    assert not _set(rig, "advisory_rate_hz", ParameterValue(
+        type=ParameterType.PARAMETER_DOUBLE, double_value=500.0))
+
+
+BAD = {
+    "nan": ({"air_kw": {"mach": float("nan")}}, "Mach is nan"),
+    "inf": ({"air_kw": {"alt_ft": float("inf")}}, "pressure altitude is inf"),
+    "negative mass": ({"eng_kw": {"mass": -1.0}}, "not positive"),
+    "above mtow": ({"eng_kw": {"mass": 80000.0}}, "above MTOW"),
+    "fuel above capacity": ({"eng_kw": {"fuel": 30000.0}}, "above the capacity"),
+    "mach zero": ({"air_kw": {"mach": 0.0}}, "Mach 0.000"),
+    "altitude out of range": ({"air_kw": {"alt_ft": -5000.0}}, "outside the model"),
+    "both engines out": ({"eng_kw": {"out": "both"}}, "both engines out"),
+    "stamps backwards": ({"stamp_offset_s": -0.5}, "went backwards"),
+}
+
+
+def test_bad_inputs_invalid_with_reason_then_recovery(rig: Rig) -> None:
+    assert rig.feed_until(lambda: valid(rig.speed[-1] if rig.speed else None), 30.0)
+    for case, (kw, words) in BAD.items():
+        def says(words=words) -> bool:
+            s = rig.speed[-1]
+            return s.status.validity == AdvisoryStatus.INVALID and words in s.status.reason
+        assert rig.feed_until(says, 10.0, **kw), (case, rig.speed[-1].status)
+        assert math.isnan(rig.speed[-1].target_mach), case
+        assert rig.h.spin_until(lambda words=words: any(
+            st.level == b"\x02" and words in st.message for d in rig.diag[-5:]
+            for st in d.status), 5.0), case
+        assert rig.feed_until(lambda: valid(rig.speed[-1]), 10.0), f"no recovery after {case}"
+
+
+def test_stale_inputs_then_recovery(rig: Rig) -> None:
+    assert rig.feed_until(lambda: valid(rig.speed[-1] if rig.speed else None), 30.0)
+    n = len(rig.speed)
+    assert rig.h.spin_until(lambda: len(rig.speed) > n and "stale" in
+                            rig.speed[-1].status.reason, 10.0)
+    assert rig.speed[-1].status.validity == AdvisoryStatus.INVALID
+    assert rig.feed_until(lambda: valid(rig.speed[-1]), 10.0)
+
+
+def test_engine_change_publishes_at_once() -> None:
+    r = Rig("advisory_rate_hz:=0.1")          # timer every 10 s: a fast reply is the callback
+    try:
+        # the first engine_state is itself a change (nothing -> all engines): published at once
+        assert r.feed_until(lambda: bool(r.speed), 30.0, eng_kw={"out": "none"})
+        assert r.speed[-1].operative_engine_count == 2
+        t = r.feed(eng_kw={"out": "right"})
+        assert r.h.spin_until(lambda: r.latest_after(t) is not None and
+                              r.latest_after(t).operative_engine_count == 1, 3.0)
+    finally:
+        assert r.close() == 0
+
+
+def test_sigterm_shuts_down_cleanly() -> None:
+    r = Rig()
+    assert r.feed_until(lambda: bool(r.speed), 30.0)
+    r.h.close()
+    assert stop_process(r.proc, signal.SIGTERM) == 0
+
+
+def test_use_sim_time() -> None:
+    """With use_sim_time the staleness check runs on /clock: inputs stamped at sim time
+    1000 s are fresh when /clock says 1000.2 s (on the wall clock they would be 56 years old)."""
+    from builtin_interfaces.msg import Time
+    from rosgraph_msgs.msg import Clock
+
+    from oei_advisor.nodes.conversions import s_to_stamp
+
+    r = Rig("use_sim_time:=true")
+    try:
+        clock_pub = r.h.node.create_publisher(Clock, "/clock", 10)
+        sim = [1000.0]
+
+        def step() -> bool:
+            sim[0] += 0.05
+            clock_pub.publish(Clock(clock=s_to_stamp(sim[0])))
+            r.pub_air.publish(air_data_to_msg(air(sim[0] - 0.02)))
+            r.pub_eng.publish(engine_state_to_msg(engines(sim[0] - 0.02)))
+            r.h.spin_for(0.05)
+            return bool(r.speed) and valid(r.speed[-1])
+        assert r.h.spin_until(step, 30.0)
+        s = r.speed[-1]
+        assert 1000.0 <= s.header.stamp.sec <= 1100
+        # the sim clock stops: the inputs go stale in sim time only when /clock moves on
+        sim[0] += 5.0
+        clock_pub.publish(Clock(clock=s_to_stamp(sim[0])))
+        assert r.h.spin_until(lambda: "stale" in r.speed[-1].status.reason, 10.0)
+        assert isinstance(s.header.stamp, Time)
+    finally:
+        assert r.close() == 0
