@@ -42,7 +42,7 @@ def s_to_stamp(t: float) -> Time:
     if not math.isfinite(t) or t < 0:
         return Time()
     sec = int(t)
-    nanosec = int(round((t - sec) * 1e9))
+    nanosec = round((t - sec) * 1e9)
     if nanosec >= 1_000_000_000:
         sec, nanosec = sec + 1, nanosec - 1_000_000_000
     return Time(sec=sec, nanosec=nanosec)
