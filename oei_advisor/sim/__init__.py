@@ -1,0 +1,1 @@
+"""Simulated aircraft (JSBSim) and our own autopilot. No ROS import."""

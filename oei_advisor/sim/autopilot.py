@@ -1,0 +1,165 @@
+"""A small autopilot for the simulated 737: altitude hold, heading hold and turns at a
+commanded bank, autothrottle, rudder for zero sideslip, and the OEI bank toward the live engine.
+
+Pure Python and deterministic: ``update(sensors, dt)`` returns normalised commands. Cascaded
+PI/PD loops; every integrator is clamped (anti-windup) and every output saturated.
+
+With one engine out there are two lateral modes:
+
+* ``zero_sideslip`` (default): the rudder zeroes the sideslip and the wings carry the bank the
+  forces need. The commanded bank toward the live engine is the feed-forward of the heading
+  loop, whose integrator settles the straight-flight bank where the side forces balance: with
+  zero sideslip a steady 5° bank is not possible in straight flight (its weight component would
+  turn the aircraft).
+* ``bank``: the wings are held at the commanded bank toward the live engine and the rudder
+  holds the heading; the sideslip is whatever balances the forces (the thesis's §5.3 case).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+LATERAL_MODES = ("zero_sideslip", "bank")
+
+
+def _clamp(x: float, lo: float, hi: float) -> float:
+    return lo if x < lo else hi if x > hi else x
+
+
+def wrap_pi(angle: float) -> float:
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+@dataclass
+class Sensors:
+    """What the autopilot reads (SI)."""
+
+    altitude_m: float
+    vertical_speed_mps: float
+    tas_mps: float
+    pitch_rad: float
+    pitch_rate_radps: float
+    roll_rad: float
+    roll_rate_radps: float
+    heading_rad: float
+    yaw_rate_radps: float
+    sideslip_rad: float
+    live_side_sign: int = 0          # +1 live engine on the right, -1 on the left, 0 all running
+
+
+@dataclass
+class Targets:
+    altitude_m: float
+    tas_mps: float
+    heading_rad: float
+    bank_rad: float | None = None    # a turn at this bank (signed, + right); None = heading hold
+    oei_bank_rad: float = math.radians(5.0)   # magnitude, toward the live engine
+    lateral_mode: str = "zero_sideslip"
+
+
+@dataclass
+class Commands:
+    elevator: float
+    aileron: float
+    rudder: float
+    throttle: float
+
+
+@dataclass
+class Gains:
+    # altitude -> vertical speed -> pitch -> elevator
+    k_alt_per_s: float = 0.12
+    max_vs_mps: float = 8.0
+    k_vs_rad_per_mps: float = 0.012
+    ki_vs_rad_per_m: float = 0.002
+    max_pitch_int_rad: float = 0.15
+    k_pitch: float = 3.0
+    k_q: float = 1.2
+    k_turn_pitch_rad: float = 0.5
+    # heading -> bank -> aileron
+    k_heading: float = 1.2
+    ki_heading_per_s: float = 0.02
+    max_heading_int_rad: float = math.radians(12.0)
+    max_bank_rad: float = math.radians(30.0)
+    k_bank: float = 2.5
+    k_p: float = 0.8
+    ki_bank_per_s: float = 0.4
+    max_bank_int: float = 0.4
+    # speed -> throttle
+    k_speed_per_mps: float = 0.05
+    ki_speed_per_m: float = 0.01
+    # sideslip -> rudder; heading -> rudder (bank mode)
+    k_beta: float = 4.0
+    ki_beta_per_s: float = 2.0
+    max_rudder_int: float = 0.8
+    k_yaw_damper: float = 1.0
+    k_rudder_heading: float = 3.0
+    ki_rudder_heading_per_s: float = 0.3
+
+
+@dataclass
+class Autopilot:
+    gains: Gains = field(default_factory=Gains)
+    throttle_trim: float = 0.6
+    _i_vs: float = 0.0
+    _i_heading: float = 0.0
+    _i_bank: float = 0.0
+    _i_speed: float = 0.0
+    _i_rudder: float = 0.0
+    bank_command_rad: float = 0.0
+
+    def reset_lateral(self) -> None:
+        self._i_heading = self._i_bank = self._i_rudder = 0.0
+
+    def update(self, s: Sensors, t: Targets, dt: float) -> Commands:
+        g = self.gains
+        if t.lateral_mode not in LATERAL_MODES:
+            raise ValueError(f"lateral mode {t.lateral_mode!r} not in {LATERAL_MODES}")
+        # -- longitudinal: altitude hold through vertical speed and pitch attitude ----------
+        vs_cmd = _clamp(g.k_alt_per_s * (t.altitude_m - s.altitude_m), -g.max_vs_mps, g.max_vs_mps)
+        vs_err = vs_cmd - s.vertical_speed_mps
+        self._i_vs = _clamp(self._i_vs + g.ki_vs_rad_per_m * vs_err * dt, -g.max_pitch_int_rad,
+                            g.max_pitch_int_rad)
+        # a bank needs more lift: pitch up with the load-factor increment (feed-forward)
+        turn_comp = g.k_turn_pitch_rad * (1.0 / max(math.cos(s.roll_rad), 0.5) - 1.0)
+        pitch_cmd = _clamp(g.k_vs_rad_per_mps * vs_err + self._i_vs + turn_comp, -0.25, 0.30)
+        # elevator positive = trailing edge down = nose down
+        elevator = -(g.k_pitch * (pitch_cmd - s.pitch_rad) - g.k_q * s.pitch_rate_radps)
+
+        # -- speed: autothrottle ---------------------------------------------------------------
+        v_err = t.tas_mps - s.tas_mps
+        self._i_speed = _clamp(self._i_speed + g.ki_speed_per_m * v_err * dt, -0.6, 0.6)
+        throttle = _clamp(self.throttle_trim + g.k_speed_per_mps * v_err + self._i_speed, 0.0, 1.0)
+
+        # -- lateral ---------------------------------------------------------------------------
+        oei_bias = s.live_side_sign * t.oei_bank_rad
+        heading_err = wrap_pi(t.heading_rad - s.heading_rad)
+        if t.bank_rad is not None:                       # commanded turn
+            bank_cmd = _clamp(t.bank_rad, -g.max_bank_rad, g.max_bank_rad)
+            self._i_heading = 0.0
+        elif t.lateral_mode == "bank" and s.live_side_sign != 0:
+            bank_cmd = oei_bias                          # wings held; rudder holds heading
+        else:
+            self._i_heading = _clamp(self._i_heading + g.ki_heading_per_s * heading_err * dt,
+                                     -g.max_heading_int_rad, g.max_heading_int_rad)
+            bank_cmd = _clamp(oei_bias + g.k_heading * heading_err + self._i_heading,
+                              -g.max_bank_rad, g.max_bank_rad)
+        self.bank_command_rad = bank_cmd
+        bank_err = bank_cmd - s.roll_rad
+        self._i_bank = _clamp(self._i_bank + g.ki_bank_per_s * bank_err * dt, -g.max_bank_int,
+                              g.max_bank_int)
+        aileron = g.k_bank * bank_err - g.k_p * s.roll_rate_radps + self._i_bank
+
+        # rudder: positive = trailing edge left = nose left
+        if t.lateral_mode == "bank" and s.live_side_sign != 0 and t.bank_rad is None:
+            self._i_rudder = _clamp(self._i_rudder - g.ki_rudder_heading_per_s * heading_err *
+                                    dt, -g.max_rudder_int, g.max_rudder_int)
+            rudder = -g.k_rudder_heading * heading_err + self._i_rudder + \
+                g.k_yaw_damper * s.yaw_rate_radps
+        else:
+            self._i_rudder = _clamp(self._i_rudder - g.ki_beta_per_s * s.sideslip_rad * dt,
+                                    -g.max_rudder_int, g.max_rudder_int)
+            rudder = -g.k_beta * s.sideslip_rad + self._i_rudder
+        return Commands(_clamp(elevator, -1, 1), _clamp(aileron, -1, 1), _clamp(rudder, -1, 1),
+                        throttle)

@@ -1,0 +1,252 @@
+"""JSBSim's bundled Boeing 737 as the simulated aircraft, in SI.
+
+Security: the bundled ``737.xml`` opens a telnet input on port 5137 and a socket input on 5139
+when it loads. :func:`prepare_aircraft_dir` writes a cleaned copy of the aircraft directory at
+run time (no ``<input>`` and no socket ``<output>`` elements), taken from the installed ``jsbsim``
+package, and adds a payload point mass so a gross mass can be set. JSBSim's own files are never
+committed to this project.
+
+Engine failure: ``seized`` plus fuel ``cutoff`` survives a re-trim and burns no fuel (a probe
+showed ``set-running 0`` alone does nothing once the engine runs); restore clears both and
+restarts the engine.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import jsbsim
+
+from oei_advisor.perf.atmosphere import pressure_altitude_from_pressure
+
+LB_TO_KG = 0.45359237
+FT_TO_M = 0.3048
+KT_TO_MPS = 1852.0 / 3600.0
+PSF_TO_PA = 47.880258889
+RANKINE_TO_K = 5.0 / 9.0
+SLUGFT3_TO_KGM3 = 515.378818
+LBF_TO_N = 4.4482216152605
+AIRCRAFT = "737"
+ENGINE_COUNT = 2
+NATIVE_RATE_HZ = 120.0
+# A windmilling CFM56 fan in cruise turns at about 10 % N1; JSBSim's seized engine reports
+# its own N1, which the bridge passes on.
+
+
+def prepare_aircraft_dir(workdir: str | Path | None = None) -> Path:
+    """Write the cleaned 737 aircraft directory; returns the aircraft path (…/aircraft)."""
+    root = Path(jsbsim.get_default_root_dir())
+    base = Path(workdir) if workdir else Path(tempfile.mkdtemp(prefix="oei_jsbsim_"))
+    target = base / "aircraft" / AIRCRAFT
+    target.mkdir(parents=True, exist_ok=True)
+    tree = ET.parse(root / "aircraft" / AIRCRAFT / f"{AIRCRAFT}.xml")
+    fdm = tree.getroot()
+    for tag in ("input", "output"):
+        for element in fdm.findall(tag):
+            fdm.remove(element)
+    balance = fdm.find("mass_balance")
+    if balance is None:
+        raise RuntimeError("737.xml has no mass_balance section")
+    cg = balance.find("location")
+    payload = ET.SubElement(balance, "pointmass", name="payload")
+    ET.SubElement(payload, "weight", unit="LBS").text = "0"
+    loc = ET.SubElement(payload, "location", unit="IN")
+    for axis in ("x", "y", "z"):
+        value = cg.find(axis).text if cg is not None and cg.find(axis) is not None else "0"
+        ET.SubElement(loc, axis).text = value
+    tree.write(target / f"{AIRCRAFT}.xml")
+    for extra in (root / "aircraft" / AIRCRAFT).glob("*.xml"):
+        if extra.name != f"{AIRCRAFT}.xml":
+            (target / extra.name).write_bytes(extra.read_bytes())
+    return base / "aircraft"
+
+
+@dataclass(frozen=True)
+class InitialConditions:
+    altitude_m: float = 3048.0
+    mach: float = 0.45
+    cas_mps: float = float("nan")       # used instead of Mach when finite
+    heading_rad: float = math.radians(90.0)
+    gross_mass_kg: float = 60_000.0
+    fuel_mass_kg: float = 10_000.0
+
+
+@dataclass(frozen=True)
+class EngineReading:
+    running: bool
+    n1_fraction: float
+    fuel_flow_kgps: float
+    thrust_n: float
+    failed: bool
+
+
+@dataclass(frozen=True)
+class SimState:
+    """One sample of the simulated aircraft, SI (REP-103 angles: radians)."""
+
+    time_s: float
+    pressure_altitude_m: float
+    static_pressure_pa: float
+    static_temperature_k: float
+    density_kgpm3: float
+    true_airspeed_mps: float
+    calibrated_airspeed_mps: float
+    mach: float
+    angle_of_attack_rad: float
+    sideslip_rad: float
+    roll_rad: float
+    pitch_rad: float
+    heading_rad: float
+    vertical_speed_mps: float
+    roll_rate_radps: float
+    pitch_rate_radps: float
+    yaw_rate_radps: float
+    engines: tuple[EngineReading, ...]
+    fuel_mass_kg: float
+    gross_mass_kg: float
+    rudder_rad: float
+    aileron_rad: float
+    elevator_rad: float
+
+
+class Jsbsim737:
+    """The JSBSim 737 flown by our own controls (no JSBSim autopilot)."""
+
+    def __init__(self, ic: InitialConditions | None = None, workdir: str | Path | None = None):
+        self.aircraft_path = prepare_aircraft_dir(workdir)
+        root = jsbsim.get_default_root_dir()
+        # JSBSim prints its banner to stdout; keep it quiet
+        self.fdm = jsbsim.FGFDMExec(None)
+        self.fdm.set_debug_level(0)
+        self.fdm.set_aircraft_path(str(self.aircraft_path))
+        self.fdm.set_engine_path(os.path.join(root, "engine"))
+        self.fdm.set_systems_path(os.path.join(root, "systems"))
+        if not self.fdm.load_model(AIRCRAFT):
+            raise RuntimeError("JSBSim could not load the 737")
+        self.dt_s = self.fdm.get_delta_t()
+        self.failed = [False] * ENGINE_COUNT
+        self.empty_mass_kg = self.fdm["inertia/empty-weight-lbs"] * LB_TO_KG
+        self.fuel_capacity_kg = sum(self._tank_capacity_lbs(i) for i in range(3)) * LB_TO_KG
+        self.initialise(ic or InitialConditions())
+
+    def _tank_capacity_lbs(self, i: int) -> float:
+        # pct-full = contents / capacity
+        contents = self.fdm[f"propulsion/tank[{i}]/contents-lbs"]
+        pct = self.fdm[f"propulsion/tank[{i}]/pct-full"]
+        return contents / (pct / 100.0) if pct > 0 else 0.0
+
+    # -- set-up --------------------------------------------------------------------------
+    def initialise(self, ic: InitialConditions) -> None:
+        f = self.fdm
+        fuel_lbs = ic.fuel_mass_kg / LB_TO_KG
+        caps = [self._tank_capacity_lbs(i) for i in range(3)]
+        total_cap = sum(caps)
+        if not 0 <= fuel_lbs <= total_cap:
+            raise ValueError(f"fuel {ic.fuel_mass_kg:.0f} kg outside 0..{total_cap * LB_TO_KG:.0f}")
+        # wing tanks first, then the centre tank
+        remaining = fuel_lbs
+        for i in (0, 1):
+            share = min(remaining / (2 - i), caps[i])
+            f[f"propulsion/tank[{i}]/contents-lbs"] = share
+            remaining -= share
+        f["propulsion/tank[2]/contents-lbs"] = max(remaining, 0.0)
+        payload_kg = ic.gross_mass_kg - self.empty_mass_kg - ic.fuel_mass_kg
+        if payload_kg < 0:
+            raise ValueError(f"gross mass {ic.gross_mass_kg:.0f} kg is below empty + fuel "
+                             f"({self.empty_mass_kg + ic.fuel_mass_kg:.0f} kg)")
+        f["inertia/pointmass-weight-lbs[0]"] = payload_kg / LB_TO_KG
+        f["ic/h-sl-ft"] = ic.altitude_m / FT_TO_M
+        if math.isfinite(ic.cas_mps):
+            f["ic/vc-kts"] = ic.cas_mps / KT_TO_MPS
+        else:
+            f["ic/mach"] = ic.mach
+        f["ic/psi-true-deg"] = math.degrees(ic.heading_rad)
+        f["ic/gamma-deg"] = 0.0
+        f["ic/phi-deg"] = 0.0
+        f["ic/beta-deg"] = 0.0
+        for i in range(ENGINE_COUNT):
+            f[f"fcs/throttle-cmd-norm[{i}]"] = 0.7
+        f["gear/gear-cmd-norm"] = 0.0
+        f.run_ic()
+        f["gear/gear-cmd-norm"] = 0.0
+        f["gear/gear-pos-norm"] = 0.0          # gear up (it defaults to down: ~4,000 lbf drag)
+        f["propulsion/set-running"] = -1
+        for _ in range(10):
+            f.run()
+        self.trim()
+
+    def trim(self) -> None:
+        """JSBSim's steady-level trim (simple trim), keeping the failed engines failed."""
+        self.fdm["simulation/do_simple_trim"] = 1
+
+    # -- engines ---------------------------------------------------------------------------
+    def set_engine_failed(self, index: int, failed: bool) -> None:
+        if not 0 <= index < ENGINE_COUNT:
+            raise ValueError(f"engine index {index} outside 0..{ENGINE_COUNT - 1}")
+        f = self.fdm
+        f["propulsion/active_engine"] = index
+        f["propulsion/cutoff_cmd"] = 1 if failed else 0
+        f[f"propulsion/engine[{index}]/seized"] = 1 if failed else 0
+        if not failed:
+            f["propulsion/starter_cmd"] = 1
+            f[f"propulsion/engine[{index}]/set-running"] = 1
+        f["propulsion/active_engine"] = -1
+        self.failed[index] = failed
+
+    # -- stepping --------------------------------------------------------------------------
+    def set_controls(self, elevator: float, aileron: float, rudder: float,
+                     throttle: tuple[float, ...]) -> None:
+        """Normalised commands in [-1, 1] (throttle [0, 1]) — JSBSim's FCS inputs."""
+        f = self.fdm
+        f["fcs/elevator-cmd-norm"] = max(-1.0, min(1.0, elevator))
+        f["fcs/aileron-cmd-norm"] = max(-1.0, min(1.0, aileron))
+        f["fcs/rudder-cmd-norm"] = max(-1.0, min(1.0, rudder))
+        for i, t in enumerate(throttle):
+            f[f"fcs/throttle-cmd-norm[{i}]"] = max(0.0, min(1.0, t))
+
+    def step(self, n: int = 1) -> None:
+        for _ in range(n):
+            self.fdm.run()
+
+    def state(self) -> SimState:
+        f = self.fdm
+        p_pa = f["atmosphere/P-psf"] * PSF_TO_PA
+        engines = []
+        for i in range(ENGINE_COUNT):
+            ff = f[f"propulsion/engine[{i}]/fuel-flow-rate-pps"] * LB_TO_KG
+            n1 = f[f"propulsion/engine[{i}]/n1"] / 100.0
+            running = (not self.failed[i]) and ff > 0.0 and n1 > 0.25
+            engines.append(EngineReading(running, n1, ff,
+                                         f[f"propulsion/engine[{i}]/thrust-lbs"] * LBF_TO_N,
+                                         self.failed[i]))
+        fuel_kg = sum(f[f"propulsion/tank[{i}]/contents-lbs"] for i in range(3)) * LB_TO_KG
+        return SimState(
+            time_s=f["simulation/sim-time-sec"],
+            pressure_altitude_m=float(pressure_altitude_from_pressure(p_pa)),
+            static_pressure_pa=p_pa,
+            static_temperature_k=f["atmosphere/T-R"] * RANKINE_TO_K,
+            density_kgpm3=f["atmosphere/rho-slugs_ft3"] * SLUGFT3_TO_KGM3,
+            true_airspeed_mps=f["velocities/vt-fps"] * FT_TO_M,
+            calibrated_airspeed_mps=f["velocities/vc-kts"] * KT_TO_MPS,
+            mach=f["velocities/mach"],
+            angle_of_attack_rad=f["aero/alpha-rad"],
+            sideslip_rad=f["aero/beta-rad"],
+            roll_rad=f["attitude/phi-rad"],
+            pitch_rad=f["attitude/theta-rad"],
+            heading_rad=f["attitude/psi-rad"] % (2 * math.pi),
+            vertical_speed_mps=f["velocities/h-dot-fps"] * FT_TO_M,
+            roll_rate_radps=f["velocities/p-rad_sec"],
+            pitch_rate_radps=f["velocities/q-rad_sec"],
+            yaw_rate_radps=f["velocities/r-rad_sec"],
+            engines=tuple(engines),
+            fuel_mass_kg=fuel_kg,
+            gross_mass_kg=f["inertia/weight-lbs"] * LB_TO_KG,
+            rudder_rad=f["fcs/rudder-pos-rad"],
+            aileron_rad=0.5 * (f["fcs/left-aileron-pos-rad"] - f["fcs/right-aileron-pos-rad"]),
+            elevator_rad=f["fcs/elevator-pos-rad"],
+        )
