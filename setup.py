@@ -16,6 +16,7 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/launch", glob("launch/*.launch.py")),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+        (f"share/{PACKAGE}/scenarios", glob("scenarios/*.yaml")),
     ],
     install_requires=["setuptools", "numpy", "scipy", "PyYAML"],
     zip_safe=True,
@@ -29,6 +30,8 @@ setup(
             "oei-perf = oei_advisor.cli.perf:main",
             "oei-advisor-node = oei_advisor.nodes.advisor_node:main",
             "advisor = oei_advisor.nodes.advisor_node:main",
+            "oei-sim-bridge = oei_advisor.nodes.sim_bridge_node:main",
+            "sim_bridge = oei_advisor.nodes.sim_bridge_node:main",
         ],
     },
 )

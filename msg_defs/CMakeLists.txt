@@ -15,6 +15,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TrimAdvisory.msg"
   "msg/TurnSideMargins.msg"
   "msg/TurnAdvisory.msg"
+  "msg/ControlSurfaces.msg"
   "srv/SetEngineFailure.srv"
   DEPENDENCIES std_msgs
 )

@@ -12,7 +12,7 @@ from typing import Any
 
 MESSAGE_TYPES = [
     "AirData", "EngineStatus", "EngineState", "AdvisoryStatus", "SpeedAdvisory",
-    "TrimSolution", "TrimAdvisory", "TurnSideMargins", "TurnAdvisory",
+    "TrimSolution", "TrimAdvisory", "TurnSideMargins", "TurnAdvisory", "ControlSurfaces",
 ]
 ADVISORY_TYPES = ["SpeedAdvisory", "TrimAdvisory", "TurnAdvisory"]
 SERVICE_TYPES = ["SetEngineFailure"]

@@ -79,13 +79,15 @@ class Gains:
     k_turn_pitch_rad: float = 0.5
     # heading -> bank -> aileron
     k_heading: float = 1.2
-    ki_heading_per_s: float = 0.02
+    ki_heading_per_s: float = 0.06
     max_heading_int_rad: float = math.radians(12.0)
     max_bank_rad: float = math.radians(30.0)
-    k_bank: float = 2.5
-    k_p: float = 0.8
-    ki_bank_per_s: float = 0.4
+    k_bank: float = 2.0
+    k_p: float = 1.5
+    ki_bank_per_s: float = 0.25
     max_bank_int: float = 0.4
+    speed_protection_margin_mps: float = 6.0
+    k_speed_protection_per_s: float = 0.6
     # speed -> throttle
     k_speed_per_mps: float = 0.05
     ki_speed_per_m: float = 0.01
@@ -118,6 +120,11 @@ class Autopilot:
             raise ValueError(f"lateral mode {t.lateral_mode!r} not in {LATERAL_MODES}")
         # -- longitudinal: altitude hold through vertical speed and pitch attitude ----------
         vs_cmd = _clamp(g.k_alt_per_s * (t.altitude_m - s.altitude_m), -g.max_vs_mps, g.max_vs_mps)
+        # speed protection: too slow with the throttle at its stop -> give up height for speed
+        # (the drift-down when one engine cannot hold the altitude)
+        deficit = t.tas_mps - s.tas_mps - g.speed_protection_margin_mps
+        if deficit > 0:
+            vs_cmd = min(vs_cmd, -g.k_speed_protection_per_s * deficit)
         vs_err = vs_cmd - s.vertical_speed_mps
         self._i_vs = _clamp(self._i_vs + g.ki_vs_rad_per_m * vs_err * dt, -g.max_pitch_int_rad,
                             g.max_pitch_int_rad)
@@ -136,8 +143,8 @@ class Autopilot:
         oei_bias = s.live_side_sign * t.oei_bank_rad
         heading_err = wrap_pi(t.heading_rad - s.heading_rad)
         if t.bank_rad is not None:                       # commanded turn
+            # the heading integrator is frozen in a turn: it holds the straight-flight bank
             bank_cmd = _clamp(t.bank_rad, -g.max_bank_rad, g.max_bank_rad)
-            self._i_heading = 0.0
         elif t.lateral_mode == "bank" and s.live_side_sign != 0:
             bank_cmd = oei_bias                          # wings held; rudder holds heading
         else:

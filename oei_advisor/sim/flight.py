@@ -7,8 +7,7 @@ import math
 from dataclasses import dataclass, field
 
 from oei_advisor.sim.autopilot import Autopilot, Sensors, Targets, wrap_pi
-from oei_advisor.sim.jsbsim_model import ENGINE_COUNT, InitialConditions, Jsbsim737, SimState
-
+from oei_advisor.sim.jsbsim_model import ENGINE_COUNT, InitialConditions, Jsbsim737
 
 ROLL_OUT_LEAD_RAD = math.radians(4.0)
 
@@ -34,7 +33,8 @@ class SimulatedFlight:
         self.sim = Jsbsim737(self.ic)
         self.autopilot = Autopilot()
         s = self.sim.state()
-        self.targets = Targets(altitude_m=s.pressure_altitude_m, tas_mps=s.true_airspeed_mps,
+        altitude_m = self.sim.autopilot_inputs()[0]
+        self.targets = Targets(altitude_m=altitude_m, tas_mps=s.true_airspeed_mps,
                                heading_rad=s.heading_rad, oei_bank_rad=self.oei_bank_rad,
                                lateral_mode=self.lateral_mode)
         self.turn: Turn | None = None
@@ -64,14 +64,9 @@ class SimulatedFlight:
         target = (heading + heading_change_rad) % (2 * math.pi)
         self.turn = Turn(heading_change_rad, abs(bank_rad), target, heading)
 
-    def _sensors(self, s: SimState) -> Sensors:
-        return Sensors(s.pressure_altitude_m, s.vertical_speed_mps, s.true_airspeed_mps,
-                       s.pitch_rad, s.pitch_rate_radps, s.roll_rad, s.roll_rate_radps,
-                       s.heading_rad, s.yaw_rate_radps, s.sideslip_rad, self.live_side_sign())
-
-    def step(self) -> SimState:
-        """One 1/120 s step: read, fly, advance. Returns the state before the step."""
-        s = self.sim.state()
+    def step(self) -> Sensors:
+        """One 1/120 s step: read, fly, advance. Returns what the autopilot read."""
+        s = Sensors(*self.sim.autopilot_inputs(), live_side_sign=self.live_side_sign())
         t = self.targets
         if self.turn is not None:
             turn = self.turn
@@ -84,10 +79,9 @@ class SimulatedFlight:
                 t.heading_rad = self.turn.target_heading_rad
                 t.bank_rad = None
                 self.turn = None
-                self.autopilot.reset_lateral()
             else:
                 t.bank_rad = direction * self.turn.bank_rad
-        cmd = self.autopilot.update(self._sensors(s), t, self.dt_s)
+        cmd = self.autopilot.update(s, t, self.dt_s)
         throttle = tuple(0.0 if self.sim.failed[i] else cmd.throttle for i in range(ENGINE_COUNT))
         self.sim.set_controls(cmd.elevator, cmd.aileron, cmd.rudder, throttle)
         self.last_commands = cmd

@@ -22,7 +22,16 @@ from pathlib import Path
 
 import jsbsim
 
-from oei_advisor.perf.atmosphere import pressure_altitude_from_pressure
+from oei_advisor.perf.atmosphere import (
+    G0_MPS2,
+    LAPSE_KPM,
+    P0_PA,
+    P_TROPOPAUSE_PA,
+    R_AIR_JPKGK,
+    T0_K,
+    T_TROPOPAUSE_K,
+    TROPOPAUSE_M,
+)
 
 LB_TO_KG = 0.45359237
 FT_TO_M = 0.3048
@@ -36,6 +45,15 @@ ENGINE_COUNT = 2
 NATIVE_RATE_HZ = 120.0
 # A windmilling CFM56 fan in cruise turns at about 10 % N1; JSBSim's seized engine reports
 # its own N1, which the bridge passes on.
+
+
+def pressure_altitude_m(pressure_pa: float) -> float:
+    """Scalar ISA pressure altitude (the vectorised one costs 13 µs a call at 50 Hz)."""
+    if pressure_pa >= P_TROPOPAUSE_PA:
+        exponent = -LAPSE_KPM * R_AIR_JPKGK / G0_MPS2
+        return (T0_K / -LAPSE_KPM) * (1.0 - (pressure_pa / P0_PA) ** exponent)
+    return TROPOPAUSE_M - R_AIR_JPKGK * T_TROPOPAUSE_K / G0_MPS2 * math.log(
+        pressure_pa / P_TROPOPAUSE_PA)
 
 
 def prepare_aircraft_dir(workdir: str | Path | None = None) -> Path:
@@ -213,6 +231,21 @@ class Jsbsim737:
         for _ in range(n):
             self.fdm.run()
 
+    _AUTOPILOT_PROPERTIES = (
+        "position/h-sl-ft", "velocities/h-dot-fps", "velocities/vt-fps", "attitude/theta-rad",
+        "velocities/q-rad_sec", "attitude/phi-rad", "velocities/p-rad_sec", "attitude/psi-rad",
+        "velocities/r-rad_sec", "aero/beta-rad")
+
+    def autopilot_inputs(self) -> tuple[float, ...]:
+        """The few values the autopilot reads every 1/120 s, SI, without building a state:
+        altitude (m, geometric), vertical speed, TAS, θ, q, φ, p, ψ, r, β."""
+        if not hasattr(self, "_ap_nodes"):
+            pm = self.fdm.get_property_manager()
+            self._ap_nodes = [pm.get_node(n) for n in self._AUTOPILOT_PROPERTIES]
+        v = [n.get_double_value() for n in self._ap_nodes]
+        return (v[0] * FT_TO_M, v[1] * FT_TO_M, v[2] * FT_TO_M, v[3], v[4], v[5], v[6],
+                v[7] % (2 * math.pi), v[8], v[9])
+
     def state(self) -> SimState:
         f = self.fdm
         p_pa = f["atmosphere/P-psf"] * PSF_TO_PA
@@ -227,7 +260,7 @@ class Jsbsim737:
         fuel_kg = sum(f[f"propulsion/tank[{i}]/contents-lbs"] for i in range(3)) * LB_TO_KG
         return SimState(
             time_s=f["simulation/sim-time-sec"],
-            pressure_altitude_m=float(pressure_altitude_from_pressure(p_pa)),
+            pressure_altitude_m=pressure_altitude_m(p_pa),
             static_pressure_pa=p_pa,
             static_temperature_k=f["atmosphere/T-R"] * RANKINE_TO_K,
             density_kgpm3=f["atmosphere/rho-slugs_ft3"] * SLUGFT3_TO_KGM3,

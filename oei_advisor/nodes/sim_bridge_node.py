@@ -1,0 +1,281 @@
+"""sim bridge node: JSBSim's 737 in process at 120 Hz, published as air_data / engine_state.
+
+Publishes ``air_data``, ``engine_state`` and ``sim/control_surfaces`` at ``publish_rate_hz``
+(default 50), and ``/clock`` whenever ``real_time_factor`` is not 1 (0 = as fast as possible,
+N = N times real time). Serves ``sim/set_engine_failure``. With ``follow_advisor`` the autopilot
+flies the advised target speed from ``advisor/speed`` and the advised bank from
+``advisor/trim``. ``--scenario FILE`` (or the ``scenario_file`` parameter) plays a YAML
+timeline to its end and exits.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from typing import Any
+
+import rclpy
+from oei_advisor_msgs.msg import (
+    AdvisoryStatus,
+    AirData,
+    ControlSurfaces,
+    EngineState,
+    EngineStatus,
+    SpeedAdvisory,
+    TrimAdvisory,
+)
+from oei_advisor_msgs.srv import SetEngineFailure
+from rcl_interfaces.msg import Parameter as ParameterMsg
+from rcl_interfaces.msg import ParameterDescriptor, ParameterType, ParameterValue
+from rcl_interfaces.srv import SetParameters
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+from oei_advisor.nodes.conversions import s_to_stamp
+from oei_advisor.sim.flight import SimulatedFlight
+from oei_advisor.sim.jsbsim_model import ENGINE_COUNT, InitialConditions, SimState
+from oei_advisor.sim.scenario import Event, ScenarioClock, ScenarioError, load_scenario
+
+SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.VOLATILE)
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+SIDES = (EngineStatus.SIDE_LEFT, EngineStatus.SIDE_RIGHT)
+SPIN_EVERY_PUBLISHES = 5
+
+PARAMETERS: dict[str, tuple[Any, str]] = {
+    "real_time_factor": (1.0, "1 = real time, N = N times faster, 0 = as fast as possible"),
+    "publish_rate_hz": (50.0, "air_data / engine_state rate in sim time"),
+    "altitude_m": (3048.0, "initial pressure altitude"),
+    "mach": (0.45, "initial Mach (ignored when cas_mps > 0)"),
+    "cas_mps": (0.0, "initial calibrated airspeed; 0 = use mach"),
+    "heading_deg": (90.0, "initial true heading"),
+    "gross_mass_kg": (60000.0, "initial gross mass"),
+    "fuel_mass_kg": (10000.0, "initial fuel mass"),
+    "oei_bank_deg": (5.0, "bank toward the live engine with one engine out (feed-forward in "
+                     "zero_sideslip mode, held in bank mode)"),
+    "lateral_mode": ("zero_sideslip", "OEI lateral mode: zero_sideslip | bank"),
+    "follow_advisor": (False, "fly the advised speed and bank"),
+    "scenario_file": ("", "YAML scenario to play; the node exits at its end"),
+    "advisor_node": ("/oei_advisor", "the advisor whose objective scenario events set"),
+    "duration_s": (0.0, "stop after this much sim time (0 = never, unless a scenario ends)"),
+}
+
+
+class SimBridgeNode(Node):
+    def __init__(self, scenario_path: str | None = None, **kwargs: Any) -> None:
+        super().__init__("oei_sim_bridge", **kwargs)
+        for name, (default, text) in PARAMETERS.items():
+            self.declare_parameter(name, default, ParameterDescriptor(description=text))
+        p = lambda n: self.get_parameter(n).value  # noqa: E731
+        path = scenario_path or p("scenario_file")
+        self.scenario = load_scenario(path) if path else None
+        if self.scenario is not None:
+            ic = self.scenario.initial
+        else:
+            cas = float(p("cas_mps"))
+            ic = InitialConditions(float(p("altitude_m")), float(p("mach")),
+                                   cas if cas > 0 else float("nan"),
+                                   math.radians(float(p("heading_deg"))),
+                                   float(p("gross_mass_kg")), float(p("fuel_mass_kg")))
+        self.rtf = float(p("real_time_factor"))
+        if self.rtf < 0:
+            raise ValueError("real_time_factor must be >= 0")
+        self.flight = SimulatedFlight(ic, math.radians(float(p("oei_bank_deg"))),
+                                      p("lateral_mode"))
+        self.publish_period_s = 1.0 / float(p("publish_rate_hz"))
+        self.follow_advisor = bool(p("follow_advisor"))
+        self.duration_s = float(p("duration_s"))
+        self.clock_events = ScenarioClock(self.scenario) if self.scenario else None
+        self.epoch_s = time.time()
+        self.finished = False
+        self.pub_air = self.create_publisher(AirData, "air_data", SENSOR_QOS)
+        self.pub_eng = self.create_publisher(EngineState, "engine_state", SENSOR_QOS)
+        self.pub_ctl = self.create_publisher(ControlSurfaces, "sim/control_surfaces", SENSOR_QOS)
+        self.pub_clock = self.create_publisher(Clock, "/clock", 10) if self.rtf != 1.0 else None
+        self.create_service(SetEngineFailure, "sim/set_engine_failure", self._on_set_failure)
+        self.create_subscription(SpeedAdvisory, "advisor/speed", self._on_speed, LATCHED_QOS)
+        self.create_subscription(TrimAdvisory, "advisor/trim", self._on_trim, LATCHED_QOS)
+        self.param_client = self.create_client(SetParameters,
+                                               f"{p('advisor_node')}/set_parameters")
+        self.advised_tas_mps = float("nan")
+        self.advised_bank_rad = float("nan")
+        self.advised_altitude_m = float("nan")
+        self.get_logger().info(
+            f"JSBSim 737 at {ic.altitude_m:.0f} m, gross {ic.gross_mass_kg:.0f} kg, "
+            f"real_time_factor {self.rtf:g}" +
+            (f", scenario '{self.scenario.name}'" if self.scenario else ""))
+
+    # -- callbacks --------------------------------------------------------------------------
+    def _on_set_failure(self, req: SetEngineFailure.Request, res: SetEngineFailure.Response
+                        ) -> SetEngineFailure.Response:
+        try:
+            self.flight.fail_engine(int(req.engine_index), bool(req.failed))
+        except ValueError as exc:
+            res.success, res.message = False, str(exc)
+            return res
+        res.success = True
+        res.message = f"engine {req.engine_index} {'failed' if req.failed else 'restored'}"
+        self.get_logger().info(res.message)
+        return res
+
+    def _on_speed(self, msg: SpeedAdvisory) -> None:
+        if msg.status.validity == AdvisoryStatus.INVALID:
+            return
+        self.advised_tas_mps = msg.target_tas_mps
+        self.advised_altitude_m = msg.driftdown_pressure_altitude_m if not \
+            msg.altitude_holdable else float("nan")
+
+    def _on_trim(self, msg: TrimAdvisory) -> None:
+        if msg.status.validity != AdvisoryStatus.INVALID and math.isfinite(msg.advised.bank_rad):
+            self.advised_bank_rad = msg.advised.bank_rad
+
+    def _apply(self, event: Event) -> None:
+        self.get_logger().info(f"scenario: {event.describe()}")
+        f = self.flight
+        if event.kind == "fail_engine":
+            f.fail_engine(event.value, True)
+        elif event.kind == "restore_engine":
+            f.fail_engine(event.value, False)
+        elif event.kind == "turn":
+            f.start_turn(event.value["heading_change_rad"], event.value["bank_rad"])
+        elif event.kind == "set_speed":
+            f.targets.tas_mps = event.value
+        elif event.kind == "set_altitude":
+            f.targets.altitude_m = event.value
+        elif event.kind == "follow_advisor":
+            self.follow_advisor = event.value
+        elif event.kind == "set_objective":
+            self._set_advisor_objective(event.value)
+        elif event.kind == "end":
+            self.finished = True
+
+    def _set_advisor_objective(self, objective: str) -> None:
+        if not self.param_client.service_is_ready():
+            self.get_logger().warning("advisor parameter service not available: objective "
+                                      f"{objective!r} not set")
+            return
+        value = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=objective)
+        self.param_client.call_async(SetParameters.Request(
+            parameters=[ParameterMsg(name="objective", value=value)]))
+
+    # -- publishing -------------------------------------------------------------------------
+    def stamp(self) -> float:
+        return self.epoch_s + self.flight.time_s
+
+    def publish(self, s: SimState) -> None:
+        stamp = s_to_stamp(self.stamp())
+        if self.pub_clock is not None:
+            self.pub_clock.publish(Clock(clock=stamp))
+        air = AirData()
+        air.header.stamp, air.header.frame_id = stamp, "base_link"
+        air.pressure_altitude_m = s.pressure_altitude_m
+        air.static_pressure_pa = s.static_pressure_pa
+        air.static_temperature_k = s.static_temperature_k
+        air.density_kgpm3 = s.density_kgpm3
+        air.true_airspeed_mps = s.true_airspeed_mps
+        air.calibrated_airspeed_mps = s.calibrated_airspeed_mps
+        air.mach = s.mach
+        air.angle_of_attack_rad = s.angle_of_attack_rad
+        air.sideslip_rad = s.sideslip_rad
+        air.roll_rad = s.roll_rad
+        air.pitch_rad = s.pitch_rad
+        air.heading_rad = s.heading_rad
+        air.vertical_speed_mps = s.vertical_speed_mps
+        self.pub_air.publish(air)
+        eng = EngineState()
+        eng.header.stamp, eng.header.frame_id = stamp, "base_link"
+        eng.engines = [EngineStatus(index=i, side=SIDES[i], running=e.running,
+                                    n1_fraction=e.n1_fraction, fuel_flow_kgps=e.fuel_flow_kgps,
+                                    thrust_n=e.thrust_n, windmilling=not e.running)
+                       for i, e in enumerate(s.engines)]
+        eng.fuel_mass_kg = s.fuel_mass_kg
+        eng.gross_mass_kg = s.gross_mass_kg
+        self.pub_eng.publish(eng)
+        cmd = self.flight.last_commands
+        ctl = ControlSurfaces(rudder_rad=s.rudder_rad, aileron_rad=s.aileron_rad,
+                              elevator_rad=s.elevator_rad,
+                              throttle_fraction=[0.0 if self.flight.sim.failed[i] else
+                                                 (cmd.throttle if cmd else 0.0)
+                                                 for i in range(ENGINE_COUNT)],
+                              commanded_bank_rad=self.flight.autopilot.bank_command_rad)
+        ctl.header.stamp, ctl.header.frame_id = stamp, "base_link"
+        self.pub_ctl.publish(ctl)
+
+    def _follow(self) -> None:
+        if not self.follow_advisor:
+            return
+        t = self.flight.targets
+        if math.isfinite(self.advised_tas_mps):
+            t.tas_mps = self.advised_tas_mps
+        if math.isfinite(self.advised_altitude_m):
+            t.altitude_m = min(t.altitude_m, self.advised_altitude_m)
+        if math.isfinite(self.advised_bank_rad):
+            t.oei_bank_rad = abs(self.advised_bank_rad)
+
+    def advance(self) -> SimState:
+        """Fly until the next publish time; returns the state to publish."""
+        target = self.flight.time_s + self.publish_period_s
+        s = self.flight.step()
+        while self.flight.time_s < target - 1e-9:
+            s = self.flight.step()
+        if self.clock_events is not None:
+            for event in self.clock_events.due(self.flight.time_s):
+                self._apply(event)
+        if self.duration_s > 0 and self.flight.time_s >= self.duration_s:
+            self.finished = True
+        self._follow()
+        return self.flight.sim.state()
+
+
+def run(node: SimBridgeNode, executor: SingleThreadedExecutor) -> None:
+    wall0 = time.monotonic()
+    sim0 = node.flight.time_s
+    cycle = 0
+    while rclpy.ok(context=node.context) and not node.finished:
+        state = node.advance()
+        node.publish(state)
+        cycle += 1
+        if cycle % SPIN_EVERY_PUBLISHES == 0:      # services and advisories, ~10 Hz sim time
+            executor.spin_once(timeout_sec=0.0)
+        while node.rtf > 0:
+            ahead = (node.flight.time_s - sim0) / node.rtf - (time.monotonic() - wall0)
+            if ahead <= 0:
+                break
+            executor.spin_once(timeout_sec=ahead)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = list(sys.argv if argv is None else argv)
+    scenario = None
+    if "--scenario" in args:
+        i = args.index("--scenario")
+        if i + 1 >= len(args):
+            print("oei-sim-bridge: --scenario needs a file", file=sys.stderr)
+            return 2
+        scenario = args[i + 1]
+        del args[i:i + 2]
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = SimBridgeNode(scenario)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        run(node, executor)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ScenarioError, ValueError, RuntimeError) as exc:
+        print(f"oei-sim-bridge: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

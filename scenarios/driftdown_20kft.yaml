@@ -1,0 +1,6 @@
+# A failure at 20,000 ft: one engine cannot hold the altitude, the advisor gives a drift-down.
+name: driftdown_20kft
+initial: {altitude_ft: 20000, mach: 0.6, heading_deg: 0, gross_mass_kg: 60000, fuel_mass_kg: 10000}
+events:
+  - {t_s: 20, fail_engine: left}
+  - {t_s: 240, end: true}
