@@ -65,7 +65,7 @@ def test_failed_engine_windmills_and_burns_nothing(failure_run) -> None:
 
 def test_altitude_sideslip_and_speed_after_failure(failure_run) -> None:
     _, h0, v0, t_fail, _, _, after = failure_run
-    alt_dev_ft = max(abs(s.pressure_altitude_m - after[0].pressure_altitude_m) for s in after) / FT
+    alt_dev_ft = max(abs(s.pressure_altitude_m - h0) for s in after) / FT
     assert alt_dev_ft <= 150.0                                         # ±150 ft
     settled = [s for s in after if s.time_s > t_fail + 60.0]
     assert max(abs(math.degrees(s.sideslip_rad)) for s in settled) <= 1.0      # ±1°

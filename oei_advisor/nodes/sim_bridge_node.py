@@ -219,9 +219,9 @@ class SimBridgeNode(Node):
     def advance(self) -> SimState:
         """Fly until the next publish time; returns the state to publish."""
         target = self.flight.time_s + self.publish_period_s
-        s = self.flight.step()
+        self.flight.step()
         while self.flight.time_s < target - 1e-9:
-            s = self.flight.step()
+            self.flight.step()
         if self.clock_events is not None:
             for event in self.clock_events.due(self.flight.time_s):
                 self._apply(event)
