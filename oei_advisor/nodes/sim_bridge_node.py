@@ -87,6 +87,8 @@ class SimBridgeNode(Node):
         self.flight = SimulatedFlight(ic, math.radians(float(p("oei_bank_deg"))),
                                       p("lateral_mode"))
         self.publish_period_s = 1.0 / float(p("publish_rate_hz"))
+        self.publish_count = 0
+        self.sim_start_s = self.flight.time_s
         self.follow_advisor = bool(p("follow_advisor"))
         self.duration_s = float(p("duration_s"))
         self.clock_events = ScenarioClock(self.scenario) if self.scenario else None
@@ -218,9 +220,11 @@ class SimBridgeNode(Node):
 
     def advance(self) -> SimState:
         """Fly until the next publish time; returns the state to publish."""
-        target = self.flight.time_s + self.publish_period_s
+        # publish times on a fixed grid (2 or 3 JSBSim steps each at 120/50 Hz: 50 Hz average)
+        self.publish_count += 1
+        target = self.sim_start_s + self.publish_count * self.publish_period_s
         self.flight.step()
-        while self.flight.time_s < target - 1e-9:
+        while self.flight.time_s < target - 0.5 * self.flight.dt_s:
             self.flight.step()
         if self.clock_events is not None:
             for event in self.clock_events.due(self.flight.time_s):
