@@ -32,6 +32,12 @@ setup(
             "advisor = oei_advisor.nodes.advisor_node:main",
             "oei-sim-bridge = oei_advisor.nodes.sim_bridge_node:main",
             "sim_bridge = oei_advisor.nodes.sim_bridge_node:main",
+            "oei-record = oei_advisor.nodes.recorder_node:main",
+            "recorder = oei_advisor.nodes.recorder_node:main",
+            "oei-play = oei_advisor.nodes.player_node:main",
+            "player = oei_advisor.nodes.player_node:main",
+            "oei-bag = oei_advisor.cli.bag:main",
+            "oei-mission = oei_advisor.cli.mission:main",
         ],
     },
 )

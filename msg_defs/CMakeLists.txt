@@ -4,6 +4,7 @@ project(oei_advisor_msgs)
 find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(std_msgs REQUIRED)
+find_package(builtin_interfaces REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AirData.msg"
@@ -17,7 +18,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TurnAdvisory.msg"
   "msg/ControlSurfaces.msg"
   "srv/SetEngineFailure.srv"
-  DEPENDENCIES std_msgs
+  DEPENDENCIES std_msgs builtin_interfaces
 )
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -8,6 +8,7 @@ uint8 SCHEDULE_CONSTANT_LIFT_CONSTANT_SPEED=1       # cruise climb, Eq. 28/29
 uint8 SCHEDULE_CONSTANT_ALTITUDE_CONSTANT_LIFT=2    # Eq. 30/31
 
 std_msgs/Header header            # stamp = stamp of the inputs used
+builtin_interfaces/Time computed_at   # the advisor's clock when it computed this advisory
 AdvisoryStatus status
 
 uint8 objective

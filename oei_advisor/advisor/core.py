@@ -116,6 +116,7 @@ class DiagnosticEntry:
 
 @dataclass(frozen=True)
 class Advisories:
+    computed_at_s: float
     speed: SpeedAdvice
     trim: TrimAdvice
     turn: TurnAdvice
@@ -192,12 +193,15 @@ class Advisor:
             return
         lf = self.model.level_flight(air.mach, air.pressure_altitude_m, state.gross_mass_kg,
                                      assessment.engine_out)
-        self.perf.update(state.stamp_s, state.total_fuel_flow_kgps, float(lf.fuel_flow_kgps),
+        # the air-data stamp times the sample: an engine_state that arrives with no newer
+        # air_data brings no new (Mach, altitude) information and must not count as steady
+        self.perf.update(air.stamp_s, state.total_fuel_flow_kgps, float(lf.fuel_flow_kgps),
                          mach=air.mach, vertical_speed_mps=air.vertical_speed_mps,
                          roll_rad=air.roll_rad)
 
     # -- advisories ------------------------------------------------------------------------
     def compute(self, now_s: float) -> Advisories:
+        self._now_s = now_s
         air, eng = self._air.latest, self._engines.latest
         stamp = max((x.stamp_s for x in (air, eng) if x is not None
                      and math.isfinite(x.stamp_s)), default=now_s)
@@ -261,7 +265,7 @@ class Advisor:
         status = Status(Validity.INVALID, reason)
         diagnostics = (*diagnostics, DiagnosticEntry("oei_advisor: advisory", 2, reason))
         return Advisories(
-            SpeedAdvice(stamp, status, self.config.objective, self.config.schedule,
+            self._now_s, SpeedAdvice(stamp, status, self.config.objective, self.config.schedule,
                         tuple(operative), self.perf.factor),
             TrimAdvice(stamp, status), TurnAdvice(stamp, status), diagnostics, engine_out)
 
@@ -273,8 +277,9 @@ class Advisor:
                   engine_out: EngineOut) -> tuple[PointAnalysis, PointAnalysis | None]:
         """Cached point analysis (and, with all engines running, the one-engine-out one)."""
         usable = self._usable_fuel(eng)
-        key = (engine_out, round(air.pressure_altitude_m / 15.0), round(eng.gross_mass_kg / 50.0),
-               round(usable / 50.0), self.config.schedule, round(self.perf.factor, 3),
+        # quantised so that a cache hit changes no prediction by more than ~0.05 %
+        key = (engine_out, round(air.pressure_altitude_m / 5.0), round(eng.gross_mass_kg / 5.0),
+               round(usable / 5.0), self.config.schedule, round(self.perf.factor, 4),
                round(self.config.turn_bank_rad, 4))
         hit = self._cache.get(key)
         if hit is not None:
@@ -385,7 +390,7 @@ class Advisor:
                                  status.reason or "advisories valid",
                                  (("target_mach", f"{target_mach:.4f}"),
                                   ("ceiling_m", f"{point.ceiling_m:.0f}")))
-        return Advisories(speed, trim, turn, (*diagnostics, result), engine_out)
+        return Advisories(self._now_s, speed, trim, turn, (*diagnostics, result), engine_out)
 
 
 def finite_or_nan(x: float) -> float:

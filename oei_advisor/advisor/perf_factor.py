@@ -48,7 +48,10 @@ class PerfFactorEstimator:
 
     def update(self, stamp_s: float, measured_kgps: float, modelled_kgps: float, *,
                mach: float, vertical_speed_mps: float, roll_rad: float) -> bool:
-        """Feed one sample; returns True when it was used."""
+        """Feed one sample (``stamp_s``: the air data's stamp); returns True when it was used.
+        A sample with the same stamp as the previous one is a repeat and is ignored."""
+        if stamp_s == self.last_stamp_s:
+            return False
         steady = self.steady(stamp_s, mach, vertical_speed_mps, roll_rad)
         dt = stamp_s - self.last_stamp_s if math.isfinite(self.last_stamp_s) else 0.0
         self.last_stamp_s, self.last_mach = stamp_s, mach

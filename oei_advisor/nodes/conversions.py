@@ -188,5 +188,6 @@ def diagnostics_to_msg(entries: tuple[DiagnosticEntry, ...], stamp: Time,
 
 def advisories_to_msgs(a: Advisories, frame_id: str = "base_link"
                        ) -> tuple[SpeedAdvisory, TrimAdvisory, TurnAdvisory]:
-    return speed_to_msg(a.speed, frame_id), trim_to_msg(a.trim, frame_id), \
-        turn_to_msg(a.turn, frame_id)
+    speed = speed_to_msg(a.speed, frame_id)
+    speed.computed_at = s_to_stamp(a.computed_at_s)
+    return speed, trim_to_msg(a.trim, frame_id), turn_to_msg(a.turn, frame_id)

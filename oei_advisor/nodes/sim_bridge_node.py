@@ -106,6 +106,8 @@ class SimBridgeNode(Node):
         self.advised_tas_mps = float("nan")
         self.advised_bank_rad = float("nan")
         self.advised_altitude_m = float("nan")
+        self.faults: dict[str, float] = {}          # kind -> sim time it ends
+        self.frozen_air: AirData | None = None
         self.get_logger().info(
             f"JSBSim 737 at {ic.altitude_m:.0f} m, gross {ic.gross_mass_kg:.0f} kg, "
             f"real_time_factor {self.rtf:g}" +
@@ -152,6 +154,8 @@ class SimBridgeNode(Node):
             self.follow_advisor = event.value
         elif event.kind == "set_objective":
             self._set_advisor_objective(event.value)
+        elif event.kind == "inject_fault":
+            self.faults[event.value["kind"]] = self.flight.time_s + event.value["duration_s"]
         elif event.kind == "end":
             self.finished = True
 
@@ -167,6 +171,15 @@ class SimBridgeNode(Node):
     # -- publishing -------------------------------------------------------------------------
     def stamp(self) -> float:
         return self.epoch_s + self.flight.time_s
+
+    def _fault(self, kind: str) -> bool:
+        end = self.faults.get(kind)
+        if end is None:
+            return False
+        if self.flight.time_s >= end:
+            del self.faults[kind]
+            return False
+        return True
 
     def publish(self, s: SimState) -> None:
         stamp = s_to_stamp(self.stamp())
@@ -187,7 +200,15 @@ class SimBridgeNode(Node):
         air.pitch_rad = s.pitch_rad
         air.heading_rad = s.heading_rad
         air.vertical_speed_mps = s.vertical_speed_mps
-        self.pub_air.publish(air)
+        if self._fault("nan_mach"):
+            air.mach = float("nan")
+        if self._fault("stale_air_data"):
+            self.frozen_air = self.frozen_air or air       # the sensor repeats an old sample
+            air = self.frozen_air
+        else:
+            self.frozen_air = None
+        if not self._fault("dropout"):
+            self.pub_air.publish(air)
         eng = EngineState()
         eng.header.stamp, eng.header.frame_id = stamp, "base_link"
         eng.engines = [EngineStatus(index=i, side=SIDES[i], running=e.running,
@@ -196,7 +217,12 @@ class SimBridgeNode(Node):
                        for i, e in enumerate(s.engines)]
         eng.fuel_mass_kg = s.fuel_mass_kg
         eng.gross_mass_kg = s.gross_mass_kg
-        self.pub_eng.publish(eng)
+        if self._fault("inf_mass"):
+            eng.gross_mass_kg = float("inf")
+        if self._fault("engine_contradiction"):
+            eng.engines[1].running = not eng.engines[1].running
+        if not self._fault("dropout"):
+            self.pub_eng.publish(eng)
         cmd = self.flight.last_commands
         ctl = ControlSurfaces(rudder_rad=s.rudder_rad, aileron_rad=s.aileron_rad,
                               elevator_rad=s.elevator_rad,

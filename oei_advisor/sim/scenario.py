@@ -12,7 +12,8 @@
 Keys carry their unit; ``_ft``, ``_deg`` and ``_kt`` are converted to SI on load (these files
 are written by people). Event kinds: fail_engine, restore_engine (left | right | index),
 set_objective (range | endurance), turn, set_speed (tas_mps or tas_kt), set_altitude (m or ft),
-follow_advisor (bool), end.
+follow_advisor (bool), inject_fault ({kind: nan_mach | dropout | stale_air_data | inf_mass |
+engine_contradiction, duration_s}), end.
 """
 
 from __future__ import annotations
@@ -29,7 +30,9 @@ from oei_advisor.sim.jsbsim_model import InitialConditions
 FT_TO_M = 0.3048
 KT_TO_MPS = 1852.0 / 3600.0
 EVENT_KINDS = ("fail_engine", "restore_engine", "set_objective", "turn", "set_speed",
-               "set_altitude", "follow_advisor", "end")
+               "set_altitude", "follow_advisor", "inject_fault", "end")
+# sensor faults the bridge can inject into what it publishes (the aircraft flies on)
+FAULT_KINDS = ("nan_mach", "dropout", "stale_air_data", "inf_mass", "engine_contradiction")
 
 
 class ScenarioError(ValueError):
@@ -115,6 +118,10 @@ def _event(raw: Any, i: int) -> Event:
         value = _si(value, where).get("altitude_m") if isinstance(value, dict) else None
         if value is None:
             raise ScenarioError(f"{where}: set_altitude needs altitude_m or altitude_ft")
+    elif kind == "inject_fault":
+        if not isinstance(value, dict) or value.get("kind") not in FAULT_KINDS:
+            raise ScenarioError(f"{where}: inject_fault needs kind in {FAULT_KINDS}")
+        value = {"kind": value["kind"], "duration_s": float(value.get("duration_s", 5.0))}
     elif kind in ("follow_advisor", "end"):
         value = bool(value)
     return Event(t, kind, value)

@@ -1,0 +1,116 @@
+"""oei-mission: fly a scenario with the sim bridge, the advisor and the recorder, each its own
+ROS 2 process over DDS, and leave the bag.
+
+    oei-mission SCENARIO.yaml -o BAG_DIR [--rtf 10] [--param name:=value ...]
+
+The advisor and the recorder run on ``use_sim_time``; the bridge publishes ``/clock``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+RECORDED_TOPICS = ("/air_data", "/engine_state", "/sim/control_surfaces", "/advisor/speed",
+                   "/advisor/trim", "/advisor/turn", "/diagnostics", "/clock")
+DISCOVERY_WAIT_S = 2.0
+
+
+def _bin(name: str) -> str:
+    local = Path(sys.executable).parent / name
+    return str(local) if local.exists() else name
+
+
+@dataclass
+class MissionProcesses:
+    advisor: subprocess.Popen
+    recorder: subprocess.Popen
+    bridge: subprocess.Popen | None = None
+    logs: dict[str, Path] = field(default_factory=dict)
+
+    def all(self) -> list[subprocess.Popen]:
+        return [p for p in (self.bridge, self.recorder, self.advisor) if p is not None]
+
+
+def _start(cmd: list[str], log: Path) -> subprocess.Popen:
+    env = dict(os.environ)
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    handle = open(log, "w")  # noqa: SIM115 - owned by the process for its lifetime
+    return subprocess.Popen(cmd, stdout=handle, stderr=subprocess.STDOUT, env=env,
+                            stdin=subprocess.DEVNULL)
+
+
+def _stop(proc: subprocess.Popen, timeout_s: float = 15.0) -> int:
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    return proc.returncode
+
+
+def run_mission(scenario: str | Path, bag_dir: str | Path, rtf: float = 10.0,
+                advisor_params: list[str] | None = None, bridge_params: list[str] | None = None,
+                log_dir: str | Path | None = None,
+                while_running: Callable[[], None] | None = None,
+                timeout_s: float = 900.0) -> dict[str, int]:
+    """Run one mission to the end of its scenario; returns each process's exit code."""
+    bag_dir = Path(bag_dir)
+    logs = Path(log_dir) if log_dir else bag_dir.parent / f"{bag_dir.name}_logs"
+    logs.mkdir(parents=True, exist_ok=True)
+    sim_time = ["-p", "use_sim_time:=true"]
+    advisor_cmd = [_bin("oei-advisor-node"), "--ros-args", *sim_time,
+                   "-p", "advisory_rate_hz:=1.0"]
+    for p in advisor_params or []:
+        advisor_cmd += ["-p", p]
+    recorder_cmd = [_bin("oei-record"), "-o", str(bag_dir), *RECORDED_TOPICS,
+                    "--ros-args", *sim_time]
+    bridge_cmd = [_bin("oei-sim-bridge"), "--scenario", str(scenario), "--ros-args",
+                  "-p", f"real_time_factor:={rtf}"]
+    for p in bridge_params or []:
+        bridge_cmd += ["-p", p]
+    procs = MissionProcesses(_start(advisor_cmd, logs / "advisor.log"),
+                             _start(recorder_cmd, logs / "recorder.log"))
+    codes: dict[str, int] = {}
+    try:
+        time.sleep(DISCOVERY_WAIT_S)
+        procs.bridge = _start(bridge_cmd, logs / "bridge.log")
+        deadline = time.monotonic() + timeout_s
+        while procs.bridge.poll() is None:
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"mission did not finish in {timeout_s:.0f} s")
+            if while_running is not None:
+                while_running()
+            time.sleep(0.1)
+        time.sleep(1.0)                # the last advisories reach the recorder
+    finally:
+        for name, proc in (("bridge", procs.bridge), ("recorder", procs.recorder),
+                           ("advisor", procs.advisor)):
+            if proc is not None:
+                codes[name] = _stop(proc)
+    return codes
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="oei-mission", description=__doc__.split("\n")[0])
+    p.add_argument("scenario")
+    p.add_argument("-o", "--output", required=True, help="bag directory to create")
+    p.add_argument("--rtf", type=float, default=10.0, help="real-time factor (0 = max)")
+    p.add_argument("--param", action="append", default=[], help="advisor parameter n:=v")
+    args = p.parse_args(argv)
+    codes = run_mission(args.scenario, args.output, args.rtf, args.param)
+    print(f"oei-mission: {args.scenario} -> {args.output}: exit codes {codes}")
+    return 0 if all(c == 0 for c in codes.values()) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
