@@ -15,7 +15,7 @@ export PYTHONDONTWRITEBYTECODE := 1
 
 MSG_SOURCES := $(wildcard msg_defs/msg/*.msg msg_defs/srv/*.srv) msg_defs/CMakeLists.txt msg_defs/package.xml
 
-.PHONY: all setup test lint perf-tables clean distclean
+.PHONY: all setup test lint perf-tables bags bench clean distclean
 
 all: setup
 
@@ -50,6 +50,9 @@ test: setup
 
 lint: setup
 	$(VENV)/bin/ruff check oei_advisor test tools
+
+bags: setup
+	$(PY) tools/make_bags.py
 
 perf-tables: setup
 	$(VENV)/bin/oei-perf tables

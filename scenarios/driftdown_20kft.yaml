@@ -3,4 +3,5 @@ name: driftdown_20kft
 initial: {altitude_ft: 20000, mach: 0.6, heading_deg: 0, gross_mass_kg: 60000, fuel_mass_kg: 10000}
 events:
   - {t_s: 20, fail_engine: left}
+  - {t_s: 25, follow_advisor: true}
   - {t_s: 240, end: true}

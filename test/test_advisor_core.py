@@ -151,7 +151,7 @@ def test_waiting_for_inputs() -> None:
 
 @pytest.mark.parametrize("engine,words", [
     (EngineInput(1, 1, True, 0.12, 0.0), "running flag says running"),
-    (EngineInput(1, 1, False, 0.85, 0.6), "says not running but N1 is 85 %"),
+    (EngineInput(1, 1, False, 0.85, 0.6), "says not running but N1 is 85 % and fuel flow 0.600"),
     (EngineInput(1, 1, True, 0.85, 0.0), "fuel flow 0.000 kg/s"),
     (EngineInput(1, 0, True, 0.85, 0.6), "not one left and one right"),
 ])
@@ -222,3 +222,17 @@ def test_perf_factor_ignores_unsteady_flight_and_can_be_fixed() -> None:
     adv.update_air_data(air(40.0))
     adv.update_engine_state(engines(40.0, "right"))
     assert adv.compute(40.1).speed.perf_factor == pytest.approx(1.1)
+
+
+def test_engine_spooling_down_is_out_not_contradictory() -> None:
+    """Just after a shutdown the fan is still at 70 % N1 with no fuel: the engine is out (the
+    advisory is valid at once, with a note), not a contradiction."""
+    adv = Advisor()
+    adv.update_air_data(air(10.0))
+    state = engines(10.0, "none")
+    spooling = EngineInput(1, 1, False, 0.70, 0.0)
+    assert adv.update_engine_state(replace(state, engines=(state.engines[0], spooling)))
+    a = adv.compute(10.1)
+    assert a.speed.status.validity is Validity.VALID
+    assert a.engine_out is EngineOut.RIGHT
+    assert "spooling down" in a.speed.status.reason

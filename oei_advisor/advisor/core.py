@@ -325,7 +325,7 @@ class Advisor:
         point, shutdown = self._analysis(air, eng, engine_out)
         cfg = self.config
         a = point.envelope.speed_of_sound_mps
-        notes: list[str] = []
+        notes: list[str] = list(assessment.notes)
         validity = Validity.VALID
         chosen = point.best_range if cfg.objective is Objective.RANGE else point.best_endurance
         if point.drift_down.holdable and chosen.feasible:

@@ -1,7 +1,9 @@
 """Which engine is out: the running flag, cross-checked against N1 and fuel flow.
 
-A disagreement between the three is reported, never guessed away: the advisor then refuses to
-pick a configuration and says which engine and which signals disagree.
+A running engine must show fuel flow and N1 above idle-ish thresholds; a stopped engine must
+show no fuel flow (its N1 may stay high for ~15 s while the fan spools down, then windmills).
+Any other combination is a disagreement, reported and never guessed away: the advisor then
+refuses to pick a configuration and says which engine and which signals disagree.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ class EngineAssessment:
     operative: tuple[bool, ...]        # per engine, as judged
     all_out: bool
     problems: tuple[str, ...]          # contradictions, in words
+    notes: tuple[str, ...] = ()        # consistent but worth saying (a fan spooling down)
 
     @property
     def consistent(self) -> bool:
@@ -36,6 +39,7 @@ def _name(index: int, side: int) -> str:
 
 def assess_engines(state: EngineStateInput, engine_count: int = 2) -> EngineAssessment:
     problems: list[str] = []
+    notes: list[str] = []
     if len(state.engines) != engine_count:
         return EngineAssessment(None, (), False, (
             f"engine_state lists {len(state.engines)} engines, the aircraft has {engine_count}",))
@@ -53,12 +57,16 @@ def assess_engines(state: EngineStateInput, engine_count: int = 2) -> EngineAsse
             problems.append(f"{name}: negative N1 or fuel flow")
             operative.append(False)
             continue
-        n1_says = e.n1_fraction >= N1_RUNNING_MIN
-        ff_says = e.fuel_flow_kgps >= FUEL_FLOW_RUNNING_MIN_KGPS
-        if e.running == n1_says == ff_says:
-            operative.append(e.running)
-            continue
+        n1_high = e.n1_fraction >= N1_RUNNING_MIN
+        fuel_on = e.fuel_flow_kgps >= FUEL_FLOW_RUNNING_MIN_KGPS
         operative.append(e.running)
+        if e.running and fuel_on and n1_high:
+            continue
+        if not e.running and not fuel_on:
+            # out: N1 may still be high while the fan spools down after the shutdown
+            if n1_high:
+                notes.append(f"{name} shut down, N1 {100 * e.n1_fraction:.0f} % spooling down")
+            continue
         problems.append(
             f"{name}: running flag says {'running' if e.running else 'not running'} but N1 is "
             f"{100 * e.n1_fraction:.0f} % and fuel flow {e.fuel_flow_kgps:.3f} kg/s")
@@ -72,5 +80,5 @@ def assess_engines(state: EngineStateInput, engine_count: int = 2) -> EngineAsse
     elif by_side[SIDE_RIGHT]:
         out = EngineOut.LEFT
     else:
-        return EngineAssessment(None, tuple(operative), True, ())
-    return EngineAssessment(out, tuple(operative), False, ())
+        return EngineAssessment(None, tuple(operative), True, (), tuple(notes))
+    return EngineAssessment(out, tuple(operative), False, (), tuple(notes))

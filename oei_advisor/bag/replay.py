@@ -122,10 +122,17 @@ def replay(bag: Bag, config: AdvisorConfig | None = None, variant: str = "correc
             e = engine_state_from_msg(deserialize_message(m.data, EngineState))
             inputs.append((e.stamp_s, 1, m.log_time_ns, e))
     inputs.sort(key=lambda x: (x[0], x[1], x[2]))
-    trims = {round(stamp_to_s(t.header.stamp) * 1e6): t for t in
-             (deserialize_message(m.data, TrimAdvisory) for m in bag.topic_messages(trim_topic))}
-    turns = {round(stamp_to_s(t.header.stamp) * 1e6): t for t in
-             (deserialize_message(m.data, TurnAdvisory) for m in bag.topic_messages(turn_topic))}
+    # trim and turn advisories are published with the speed one, with the same stamp; the
+    # k-th of a stamp pairs with the k-th speed advisory of that stamp
+    trims: dict[int, list[TrimAdvisory]] = {}
+    for m in bag.topic_messages(trim_topic):
+        t = deserialize_message(m.data, TrimAdvisory)
+        trims.setdefault(round(stamp_to_s(t.header.stamp) * 1e6), []).append(t)
+    turns: dict[int, list[TurnAdvisory]] = {}
+    for m in bag.topic_messages(turn_topic):
+        t = deserialize_message(m.data, TurnAdvisory)
+        turns.setdefault(round(stamp_to_s(t.header.stamp) * 1e6), []).append(t)
+    seen: dict[int, int] = {}
     speeds = [deserialize_message(m.data, SpeedAdvisory) for m in bag.topic_messages(speed_topic)]
     speeds.sort(key=lambda r: stamp_to_s(r.computed_at))
     result = ReplayResult()
@@ -162,11 +169,15 @@ def replay(bag: Bag, config: AdvisorConfig | None = None, variant: str = "correc
         result.compared += 1
         replayed_history.append((now, rec.perf_factor, estimated))
         key = round(stamp * 1e6)
+        k = seen.get(key, 0)
+        seen[key] = k + 1
         checks = [(speed_topic, rec, speed, SPEED_TOLERANCES)]
-        if key in trims and rec.status.validity != 2:
-            checks.append((trim_topic, trims[key], trim, TRIM_TOLERANCES))
-        if key in turns and rec.status.validity != 2:
-            checks.append((turn_topic, turns[key], turn, TURN_TOLERANCES))
+        rec_trim = trims.get(key, [])[k:k + 1]
+        rec_turn = turns.get(key, [])[k:k + 1]
+        if rec_trim and rec.status.validity != 2:
+            checks.append((trim_topic, rec_trim[0], trim, TRIM_TOLERANCES))
+        if rec_turn and rec.status.validity != 2:
+            checks.append((turn_topic, rec_turn[0], turn, TURN_TOLERANCES))
         for topic, a, b, tolerances in checks:
             for name, abs_tol, rel_tol in tolerances:
                 va, vb = _get(a, name), _get(b, name)

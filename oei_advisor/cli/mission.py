@@ -18,8 +18,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+# /clock is not recorded: the player regenerates it from the log times (oei-play --clock)
 RECORDED_TOPICS = ("/air_data", "/engine_state", "/sim/control_surfaces", "/advisor/speed",
-                   "/advisor/trim", "/advisor/turn", "/diagnostics", "/clock")
+                   "/advisor/trim", "/advisor/turn", "/diagnostics")
 DISCOVERY_WAIT_S = 2.0
 
 
@@ -106,8 +107,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("-o", "--output", required=True, help="bag directory to create")
     p.add_argument("--rtf", type=float, default=10.0, help="real-time factor (0 = max)")
     p.add_argument("--param", action="append", default=[], help="advisor parameter n:=v")
+    p.add_argument("--bridge-param", action="append", default=[],
+                   help="sim bridge parameter n:=v (e.g. publish_rate_hz:=20.0)")
     args = p.parse_args(argv)
-    codes = run_mission(args.scenario, args.output, args.rtf, args.param)
+    codes = run_mission(args.scenario, args.output, args.rtf, args.param, args.bridge_param)
     print(f"oei-mission: {args.scenario} -> {args.output}: exit codes {codes}")
     return 0 if all(c == 0 for c in codes.values()) else 1
 

@@ -1,0 +1,176 @@
+rosbag2_bagfile_information:
+  version: 9
+  storage_identifier: mcap
+  duration:
+    nanoseconds: 294849999904
+  starting_time:
+    nanoseconds_since_epoch: 1797077049523967028
+  message_count: 18880
+  topics_with_message_count:
+  - topic_metadata:
+      name: /advisor/speed
+      type: oei_advisor_msgs/msg/SpeedAdvisory
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 297
+  - topic_metadata:
+      name: /advisor/trim
+      type: oei_advisor_msgs/msg/TrimAdvisory
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 297
+  - topic_metadata:
+      name: /advisor/turn
+      type: oei_advisor_msgs/msg/TurnAdvisory
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 297
+  - topic_metadata:
+      name: /air_data
+      type: oei_advisor_msgs/msg/AirData
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 5898
+  - topic_metadata:
+      name: /diagnostics
+      type: diagnostic_msgs/msg/DiagnosticArray
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 297
+  - topic_metadata:
+      name: /engine_state
+      type: oei_advisor_msgs/msg/EngineState
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 5897
+  - topic_metadata:
+      name: /sim/control_surfaces
+      type: oei_advisor_msgs/msg/ControlSurfaces
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 5897
+  compression_format: ''
+  compression_mode: ''
+  relative_file_paths:
+  - cruise_failure_10kft_0.mcap
+  files:
+  - path: cruise_failure_10kft_0.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797077049523967028
+    duration:
+      nanoseconds: 294849999904
+    message_count: 18880
+  custom_data: {}
+  ros_distro: jazzy
