@@ -1,6 +1,6 @@
 # oei_advisor: one command for the demo, one for the tests. Each sets up what it needs.
 #   make test    build the venv, the message package and the package, then run the tests
-#   make demo    (after issue 7) fly the scripted JSBSim mission with the advisor
+#   make demo    fly the scripted JSBSim mission with the advisor (report in out/demo)
 SHELL := /bin/bash
 PYTHON ?= python3
 VENV := .venv
@@ -15,7 +15,7 @@ export PYTHONDONTWRITEBYTECODE := 1
 
 MSG_SOURCES := $(wildcard msg_defs/msg/*.msg msg_defs/srv/*.srv) msg_defs/CMakeLists.txt msg_defs/package.xml
 
-.PHONY: all setup test lint perf-tables bags bench clean distclean
+.PHONY: all setup test demo lint perf-tables bags bench clean distclean
 
 all: setup
 
@@ -47,6 +47,9 @@ $(STAMP)/package: $(STAMP)/msgs setup.py setup.cfg package.xml
 
 test: setup
 	$(PY) -m pytest $(PYTEST_ARGS)
+
+demo: setup
+	$(VENV)/bin/oei-demo $(DEMO_ARGS)
 
 lint: setup
 	$(VENV)/bin/ruff check oei_advisor test tools

@@ -38,6 +38,7 @@ setup(
             "player = oei_advisor.nodes.player_node:main",
             "oei-bag = oei_advisor.cli.bag:main",
             "oei-mission = oei_advisor.cli.mission:main",
+            "oei-demo = oei_advisor.cli.demo:main",
         ],
     },
 )

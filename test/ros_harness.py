@@ -46,11 +46,18 @@ class Harness:
         rclpy.shutdown(context=self.context)
 
 
-def start_process(script: str, *ros_args: str, stdout=subprocess.PIPE) -> subprocess.Popen:
-    """Start one of our console scripts with ``--ros-args`` (env inherited from conftest)."""
+def start_process(script: str, *args: str, stdout=subprocess.PIPE) -> subprocess.Popen:
+    """Start one of our console scripts (env inherited from conftest). Arguments up to the
+    first ``-p`` go to the program; from there on they are ROS arguments."""
     cmd = [str(VENV_BIN / script)]
-    if ros_args:
-        cmd += ["--ros-args", *ros_args]
+    plain = list(args)
+    ros: list[str] = []
+    if "-p" in plain:
+        i = plain.index("-p")
+        plain, ros = plain[:i], plain[i:]
+    cmd += plain
+    if ros:
+        cmd += ["--ros-args", *ros]
     return subprocess.Popen(cmd, stdout=stdout, stderr=subprocess.STDOUT, text=True,
                             env=dict(os.environ))
 

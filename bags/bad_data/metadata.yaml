@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 193149999857
+    nanoseconds: 194049999953
   starting_time:
-    nanoseconds_since_epoch: 1797077313241077900
-  message_count: 12062
+    nanoseconds_since_epoch: 1797077687154082298
+  message_count: 12118
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -28,7 +28,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 199
+    message_count: 198
   - topic_metadata:
       name: /advisor/trim
       type: oei_advisor_msgs/msg/TrimAdvisory
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 3704
+    message_count: 3722
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -116,7 +116,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 197
+    message_count: 198
   - topic_metadata:
       name: /engine_state
       type: oei_advisor_msgs/msg/EngineState
@@ -138,7 +138,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 3703
+    message_count: 3722
   - topic_metadata:
       name: /sim/control_surfaces
       type: oei_advisor_msgs/msg/ControlSurfaces
@@ -160,7 +160,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 3863
+    message_count: 3882
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -168,9 +168,9 @@ rosbag2_bagfile_information:
   files:
   - path: bad_data_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797077313241077900
+      nanoseconds_since_epoch: 1797077687154082298
     duration:
-      nanoseconds: 193149999857
-    message_count: 12062
+      nanoseconds: 194049999953
+    message_count: 12118
   custom_data: {}
   ros_distro: jazzy

@@ -1,6 +1,6 @@
 """oei-play: play a bag back onto its original topics, with their types and recorded QoS.
 
-    oei-play BAG [--rate R] [--start-offset S] [--loop] [--topics T ...]
+    oei-play BAG [--rate R] [--start-offset S] [--duration S] [--loop] [--topics T ...]
              [--remap FROM:=TO ...] [--clock [HZ]] [--delay S]
 
 Messages go out raw (as recorded) at their recorded log-time spacing scaled by ``--rate``.
@@ -46,11 +46,14 @@ class PlayerNode(Node):
 
 
 def play(node: PlayerNode, rate: float, start_offset_s: float, loop: bool,
-         clock_period_s: float) -> None:
+         clock_period_s: float, duration_s: float = 0.0) -> None:
     msgs = node.messages
     if not msgs:
         return
     t0_bag = msgs[0].log_time_ns + int(start_offset_s * 1e9)
+    if duration_s > 0:
+        end = t0_bag + int(duration_s * 1e9)
+        msgs = [m for m in msgs if m.log_time_ns <= end]
     while True:
         start = time.perf_counter()
         next_clock = 0.0
@@ -98,6 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--rate", type=float, default=1.0)
     p.add_argument("--start-offset", type=float, default=0.0, help="seconds into the bag")
     p.add_argument("--loop", action="store_true")
+    p.add_argument("--duration", type=float, default=0.0, help="play only this many seconds")
     p.add_argument("--topics", nargs="+", default=None)
     p.add_argument("--remap", nargs="+", default=[])
     p.add_argument("--clock", nargs="?", type=float, const=100.0, default=None,
@@ -120,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
         node = PlayerNode(bag, topics, remap, args.clock is not None)
         time.sleep(args.delay)
         play(node, args.rate, args.start_offset, args.loop,
-             1.0 / args.clock if args.clock else 0.01)
+             1.0 / args.clock if args.clock else 0.01, args.duration)
         time.sleep(0.2)                  # let the last messages leave
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -1,0 +1,190 @@
+"""oei-demo: the README's main job. Flies the demo mission (JSBSim 737, 10,000 ft, AEO cruise,
+the right engine shut down to loiter, the advised endurance speed and bank flown, a left and a
+right turn, the objective switched to range) with the sim bridge, the advisor and the recorder
+as separate ROS 2 processes, shows a live panel, then prints a summary and writes a report.
+
+    oei-demo [--out out/demo] [--rtf 8] [--scenario FILE] [--no-panel]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from oei_advisor_msgs.msg import (
+    AirData,
+    EngineState,
+    SpeedAdvisory,
+    TrimAdvisory,
+    TurnAdvisory,
+)
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from oei_advisor.cli.mission import run_mission
+from oei_advisor.sim.scenario import load_scenario
+
+KT = 1852.0 / 3600.0
+FT = 0.3048
+def _default_scenario() -> Path:
+    """scenarios/demo_mission.yaml from the source tree, or from share/ on an install."""
+    here = Path(__file__).resolve().parents[2] / "scenarios" / "demo_mission.yaml"
+    if here.exists():
+        return here
+    return Path(sys.prefix) / "share" / "oei_advisor" / "scenarios" / "demo_mission.yaml"
+
+
+DEFAULT_SCENARIO = _default_scenario()
+SIDES = {0: "LEFT", 1: "RIGHT", 2: "EITHER", 3: "NONE"}
+VALIDITY = {0: "VALID", 1: "DEGRADED", 2: "INVALID"}
+
+
+class Monitor:
+    """A small rclpy node in the demo process that keeps the latest of everything."""
+
+    def __init__(self) -> None:
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node("oei_demo_monitor", context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        sensor = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
+        self.latest: dict[str, object] = {}
+        for topic, cls, qos in (("air_data", AirData, sensor),
+                                ("engine_state", EngineState, sensor),
+                                ("advisor/speed", SpeedAdvisory, latched),
+                                ("advisor/trim", TrimAdvisory, latched),
+                                ("advisor/turn", TurnAdvisory, latched)):
+            self.node.create_subscription(cls, topic, lambda m, t=topic: self.latest.__setitem__(
+                t, m), qos)
+
+    def spin(self, seconds: float) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def panel(latest: dict, sim_t0: list[float], duration_s: float):
+    from rich.console import Group
+    from rich.panel import Panel
+    from rich.progress_bar import ProgressBar
+    from rich.table import Table
+
+    air = latest.get("air_data")
+    eng = latest.get("engine_state")
+    spd = latest.get("advisor/speed")
+    trim = latest.get("advisor/trim")
+    turn = latest.get("advisor/turn")
+    t = Table.grid(padding=(0, 2))
+    t.add_column(style="bold cyan")
+    t.add_column()
+    t.add_column(style="bold cyan")
+    t.add_column()
+    elapsed = 0.0
+    if air is not None:
+        now = air.header.stamp.sec + air.header.stamp.nanosec * 1e-9
+        if not sim_t0:
+            sim_t0.append(now)
+        elapsed = now - sim_t0[0]
+        t.add_row("altitude", f"{air.pressure_altitude_m / FT:,.0f} ft", "TAS",
+                  f"{air.true_airspeed_mps / KT:.0f} kt  (M{air.mach:.3f})")
+        t.add_row("bank", f"{math.degrees(air.roll_rad):+.1f}°", "sideslip",
+                  f"{math.degrees(air.sideslip_rad):+.2f}°")
+    if eng is not None:
+        flow_kgph = sum(e.fuel_flow_kgps for e in eng.engines) * 3600
+        t.add_row("engines", "  ".join(
+            f"{'L' if e.side == 0 else 'R'}:{'RUN' if e.running else 'OFF'} "
+            f"{100 * e.n1_fraction:.0f}%" for e in eng.engines),
+            "fuel", f"{eng.fuel_mass_kg:,.0f} kg  ({flow_kgph:,.0f} kg/h)")
+    if spd is not None:
+        obj = "ENDURANCE" if spd.objective == 1 else "RANGE"
+        t.add_row("advised", f"{spd.target_tas_mps / KT:.0f} kt ({obj})", "best end. / range",
+                  f"{spd.best_endurance_tas_mps / KT:.0f} / {spd.best_range_tas_mps / KT:.0f} kt")
+        t.add_row("Vmca / Vmax",
+                  f"{spd.vmca_tas_mps / KT:.0f} / {spd.max_level_tas_mps / KT:.0f} kt",
+                  "ceiling", f"{spd.ceiling_pressure_altitude_m / FT:,.0f} ft")
+        t.add_row("perf factor", f"{spd.perf_factor:.3f}", "endurance",
+                  f"{spd.best_endurance_endurance_s / 3600:.2f} h")
+        status = VALIDITY.get(spd.status.validity, "?")
+        t.add_row("status", f"[{'green' if status == 'VALID' else 'red'}]{status}[/]", "reason",
+                  (spd.status.reason or "—")[:60])
+    if trim is not None:
+        p = trim.present
+        t.add_row("trim rudder", f"{math.degrees(p.rudder_rad):+.2f}°", "trim aileron / bank",
+                  f"{math.degrees(p.aileron_rad):+.2f}° / {math.degrees(p.bank_rad):+.2f}°")
+    if turn is not None:
+        t.add_row("turn side", SIDES.get(turn.preferred_side, "?"), "why", turn.reason[:60])
+    bar = ProgressBar(total=duration_s, completed=min(elapsed, duration_s), width=60)
+    return Panel(Group(t, bar), title=f"OEI advisor demo — {elapsed:5.0f} / {duration_s:.0f} s sim",
+                 border_style="blue")
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="oei-demo", description=__doc__.split("\n")[0])
+    p.add_argument("--out", default="out/demo")
+    p.add_argument("--rtf", type=float, default=8.0)
+    p.add_argument("--scenario", default=str(DEFAULT_SCENARIO))
+    p.add_argument("--no-panel", action="store_true")
+    args = p.parse_args(argv)
+    from rich.console import Console
+    from rich.live import Live
+    from rich.table import Table
+
+    from oei_advisor.report.mission_report import analyse, summary_rows, write_report
+
+    console = Console()
+    out = Path(args.out)
+    if out.exists():
+        shutil.rmtree(out)
+    out.mkdir(parents=True)
+    bag = out / "mission_bag"
+    scenario = load_scenario(args.scenario)
+    console.print(f"[bold]oei-demo[/]: scenario '{scenario.name}', {scenario.end_s:.0f} s sim "
+                  f"time at {args.rtf:g}x; bag -> {bag}")
+    monitor = Monitor()
+    sim_t0: list[float] = []
+    t_wall = time.monotonic()
+    try:
+        if args.no_panel or not console.is_terminal:
+            codes = run_mission(args.scenario, bag, args.rtf, log_dir=out / "logs",
+                                while_running=lambda: monitor.spin(0.1))
+        else:
+            with Live(panel({}, sim_t0, scenario.end_s), console=console,
+                      refresh_per_second=4) as live:
+                def tick() -> None:
+                    monitor.spin(0.15)
+                    live.update(panel(monitor.latest, sim_t0, scenario.end_s))
+                codes = run_mission(args.scenario, bag, args.rtf, log_dir=out / "logs",
+                                    while_running=tick)
+    finally:
+        monitor.close()
+    if any(codes.values()):
+        console.print(f"[red]a process failed: {codes}; logs in {out / 'logs'}[/]")
+        return 1
+    summary = analyse(bag)
+    table = Table(title=f"Summary ({time.monotonic() - t_wall:.0f} s wall)")
+    table.add_column("")
+    table.add_column("")
+    for k, v in summary_rows(summary):
+        table.add_row(k, v)
+    console.print(table)
+    page = write_report(summary, out / "report")
+    plots = ", ".join(p.name for p in sorted(page.parent.glob("*.png")))
+    console.print(f"bag: {bag}\nreport: {page} (with {plots})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

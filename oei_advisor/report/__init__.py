@@ -1,0 +1,1 @@
+"""Mission analysis and reports from bags."""

@@ -1,0 +1,270 @@
+"""What a flown mission shows, read back from its bag: advised vs flown speeds, predicted vs
+achieved endurance and specific range, advised vs used rudder and aileron, the turn side, and
+how fast the advisor saw the engine go. Plots (PNG) and one Markdown page embedding them."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from oei_advisor_msgs.msg import (
+    AirData,
+    ControlSurfaces,
+    EngineState,
+    SpeedAdvisory,
+    TrimAdvisory,
+    TurnAdvisory,
+)
+from rclpy.serialization import deserialize_message
+
+from oei_advisor.bag.reader import Bag, read_bag
+from oei_advisor.nodes.conversions import stamp_to_s
+
+KT = 1852.0 / 3600.0
+SIDE_NAMES = {0: "LEFT", 1: "RIGHT", 2: "EITHER", 3: "NONE"}
+
+
+def _series(bag: Bag, topic: str, cls: type) -> list:
+    return [deserialize_message(m.data, cls) for m in bag.topic_messages(topic)]
+
+
+@dataclass
+class Window:
+    name: str
+    start_s: float
+    end_s: float
+    advised_tas_mps: float = float("nan")
+    flown_tas_mps: float = float("nan")
+    predicted_endurance_s: float = float("nan")
+    achieved_endurance_s: float = float("nan")
+    predicted_sr_mpkg: float = float("nan")
+    achieved_sr_mpkg: float = float("nan")
+    advised_rudder_rad: float = float("nan")
+    used_rudder_rad: float = float("nan")
+    advised_aileron_rad: float = float("nan")
+    used_aileron_rad: float = float("nan")
+
+    @property
+    def speed_error_kt(self) -> float:
+        return (self.flown_tas_mps - self.advised_tas_mps) / KT
+
+
+@dataclass
+class TurnRecord:
+    side: str
+    start_s: float
+    end_s: float
+    max_rudder_rad: float
+    max_aileron_rad: float
+    altitude_change_m: float
+
+
+@dataclass
+class MissionSummary:
+    duration_s: float
+    failure_s: float = float("nan")
+    detection_delay_s: float = float("nan")
+    advised_turn_side: str = ""
+    windows: list[Window] = field(default_factory=list)
+    turns: list[TurnRecord] = field(default_factory=list)
+    turn_verdict: str = ""
+    perf_factor_final: float = float("nan")
+    invalid_advisories: int = 0
+    # time series for the plots (sim seconds from the first input)
+    series: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+def _mean(values: list[float]) -> float:
+    vals = [v for v in values if math.isfinite(v)]
+    return float(np.mean(vals)) if vals else float("nan")
+
+
+def analyse(bag_path: str | Path, endurance_window_s: tuple[float, float] | None = None,
+            range_window_s: float = 80.0, reserve_fraction: float = 0.10) -> MissionSummary:
+    """Read a mission bag back. The achieved endurance is the fuel above the advisor's reserve
+    (``reserve_fraction`` of the aircraft's tank capacity) over the measured fuel flow."""
+    from oei_advisor.aircraft.loader import load_aircraft
+
+    reserve_kg = reserve_fraction * load_aircraft().mass.fuel_capacity_kg
+    bag = read_bag(bag_path)
+    air = _series(bag, "/air_data", AirData)
+    eng = _series(bag, "/engine_state", EngineState)
+    ctl = _series(bag, "/sim/control_surfaces", ControlSurfaces)
+    spd = _series(bag, "/advisor/speed", SpeedAdvisory)
+    trim = _series(bag, "/advisor/trim", TrimAdvisory)
+    turn = _series(bag, "/advisor/turn", TurnAdvisory)
+    if not air or not eng:
+        raise ValueError(f"{bag_path}: no air_data / engine_state to analyse")
+    t0 = stamp_to_s(air[0].header.stamp)
+    ts = lambda m: stamp_to_s(m.header.stamp) - t0  # noqa: E731
+    t_air = np.array([ts(a) for a in air])
+    summary = MissionSummary(duration_s=float(t_air[-1]))
+    # failure and detection
+    down = next((e for e in eng if any(not s.running for s in e.engines)), None)
+    if down is not None:
+        summary.failure_s = ts(down)
+        seen = next((s for s in spd if s.operative_engine_count == 1 and
+                     stamp_to_s(s.computed_at) - t0 >= summary.failure_s - 1e-6), None)
+        if seen is not None:
+            summary.detection_delay_s = stamp_to_s(seen.computed_at) - t0 - summary.failure_s
+    oei_sides = [SIDE_NAMES[t.preferred_side] for t in turn
+                 if t.status.validity != 2 and t.preferred_side in (0, 1)]
+    if oei_sides:
+        summary.advised_turn_side = max(set(oei_sides), key=oei_sides.count)
+    summary.invalid_advisories = sum(1 for s in spd if s.status.validity == 2)
+    summary.perf_factor_final = spd[-1].perf_factor if spd else float("nan")
+    # windows: the settled endurance leg before the first turn, and the end (range leg)
+    roll = np.array([a.roll_rad for a in air])
+    turning = np.abs(roll) > math.radians(10)
+    first_turn = float(t_air[np.argmax(turning)]) if turning.any() else summary.duration_s
+    if endurance_window_s is None and math.isfinite(summary.failure_s):
+        endurance_window_s = (summary.failure_s + 70.0, first_turn - 5.0)
+    windows = []
+    if endurance_window_s and endurance_window_s[1] > endurance_window_s[0]:
+        windows.append(Window("endurance leg", *endurance_window_s))
+    windows.append(Window("final leg", summary.duration_s - range_window_s, summary.duration_s))
+    for w in windows:
+        inside = lambda m, w=w: w.start_s <= ts(m) <= w.end_s  # noqa: E731
+        a_w = [a for a in air if inside(a)]
+        e_w = [e for e in eng if inside(e)]
+        s_w = [s for s in spd if inside(s) and s.status.validity != 2]
+        t_w = [t for t in trim if inside(t) and t.status.validity != 2]
+        c_w = [c for c in ctl if inside(c)]
+        w.flown_tas_mps = _mean([a.true_airspeed_mps for a in a_w])
+        w.advised_tas_mps = _mean([s.target_tas_mps for s in s_w])
+        ff = _mean([sum(x.fuel_flow_kgps for x in e.engines) for e in e_w])
+        usable = _mean([e.fuel_mass_kg for e in e_w[:1]]) - reserve_kg
+        w.achieved_endurance_s = usable / ff if ff > 0 else float("nan")
+        w.achieved_sr_mpkg = w.flown_tas_mps / ff if ff > 0 else float("nan")
+        objective_end = [s.best_endurance_endurance_s if s.objective == 1 else
+                         s.best_range_endurance_s for s in s_w]
+        objective_sr = [s.best_endurance_specific_range_mpkg if s.objective == 1 else
+                        s.best_range_specific_range_mpkg for s in s_w]
+        w.predicted_endurance_s = _mean(objective_end[:1])
+        w.predicted_sr_mpkg = _mean(objective_sr)
+        w.advised_rudder_rad = _mean([t.present.rudder_rad for t in t_w])
+        w.advised_aileron_rad = _mean([t.present.aileron_rad for t in t_w])
+        w.used_rudder_rad = _mean([c.rudder_rad for c in c_w])
+        w.used_aileron_rad = _mean([c.aileron_rad for c in c_w])
+    summary.windows = windows
+    # turns as flown
+    edges = np.flatnonzero(np.diff(turning.astype(int)))
+    starts = [i + 1 for i in edges if turning[i + 1]]
+    for i0 in starts:
+        i1 = i0 + int(np.argmax(~turning[i0:])) if (~turning[i0:]).any() else len(air) - 1
+        seg_t = (t_air[i0], t_air[i1])
+        c_seg = [c for c in ctl if seg_t[0] <= ts(c) <= seg_t[1]]
+        side = "LEFT" if roll[i0:i1].mean() < 0 else "RIGHT"
+        summary.turns.append(TurnRecord(
+            side, float(seg_t[0]), float(seg_t[1]),
+            max((abs(c.rudder_rad) for c in c_seg), default=float("nan")),
+            max((abs(c.aileron_rad) for c in c_seg), default=float("nan")),
+            air[i1].pressure_altitude_m - air[i0].pressure_altitude_m))
+    by_side = {t.side: t for t in summary.turns}
+    if "LEFT" in by_side and "RIGHT" in by_side:
+        left, right = by_side["LEFT"], by_side["RIGHT"]
+        easier = "LEFT" if left.max_aileron_rad + left.max_rudder_rad < \
+            right.max_aileron_rad + right.max_rudder_rad else "RIGHT"
+        summary.turn_verdict = (
+            f"advised {summary.advised_turn_side or '?'}; as flown, the {easier} turn needed "
+            f"less control (rudder {math.degrees(by_side[easier].max_rudder_rad):.1f}°, aileron "
+            f"{math.degrees(by_side[easier].max_aileron_rad):.1f}° at most)")
+    summary.series = {
+        "t_s": t_air,
+        "altitude_m": np.array([a.pressure_altitude_m for a in air]),
+        "tas_mps": np.array([a.true_airspeed_mps for a in air]),
+        "roll_rad": roll,
+        "adv_t_s": np.array([stamp_to_s(s.computed_at) - t0 for s in spd]),
+        "target_tas_mps": np.array([s.target_tas_mps for s in spd]),
+        "best_endurance_tas_mps": np.array([s.best_endurance_tas_mps for s in spd]),
+        "best_range_tas_mps": np.array([s.best_range_tas_mps for s in spd]),
+        "perf_factor": np.array([s.perf_factor for s in spd]),
+        "trim_t_s": np.array([ts(t) for t in trim]),
+        "advised_rudder_rad": np.array([t.present.rudder_rad for t in trim]),
+        "advised_aileron_rad": np.array([t.present.aileron_rad for t in trim]),
+        "ctl_t_s": np.array([ts(c) for c in ctl]),
+        "used_rudder_rad": np.array([c.rudder_rad for c in ctl]),
+        "used_aileron_rad": np.array([c.aileron_rad for c in ctl]),
+    }
+    return summary
+
+
+def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
+    rows = [("mission length", f"{s.duration_s:.0f} s sim time"),
+            ("engine shut down at", f"{s.failure_s:.1f} s"),
+            ("advisor saw it after", f"{s.detection_delay_s:.2f} s (sim time)"),
+            ("advised turn side", s.advised_turn_side or "—"),
+            ("perf factor at the end", f"{s.perf_factor_final:.3f}"),
+            ("invalid advisories", str(s.invalid_advisories))]
+    for w in s.windows:
+        p = w.name
+        rows += [
+            (f"{p}: advised / flown TAS",
+             f"{w.advised_tas_mps / KT:.0f} / {w.flown_tas_mps / KT:.0f} kt "
+             f"({w.speed_error_kt:+.1f} kt)"),
+            (f"{p}: predicted / achieved endurance",
+             f"{w.predicted_endurance_s / 3600:.2f} / {w.achieved_endurance_s / 3600:.2f} h"),
+            (f"{p}: predicted / achieved specific range",
+             f"{w.predicted_sr_mpkg / 1852:.4f} / {w.achieved_sr_mpkg / 1852:.4f} nm/kg"),
+            (f"{p}: rudder advised / used",
+             f"{math.degrees(w.advised_rudder_rad):+.2f}° / "
+             f"{math.degrees(w.used_rudder_rad):+.2f}°"),
+            (f"{p}: aileron advised / used",
+             f"{math.degrees(w.advised_aileron_rad):+.2f}° / "
+             f"{math.degrees(w.used_aileron_rad):+.2f}°")]
+    for t in s.turns:
+        rows.append((f"{t.side.lower()} turn at {t.start_s:.0f} s",
+                     f"max rudder {math.degrees(t.max_rudder_rad):.1f}°, max aileron "
+                     f"{math.degrees(t.max_aileron_rad):.1f}°, altitude "
+                     f"{t.altitude_change_m / 0.3048:+.0f} ft"))
+    if s.turn_verdict:
+        rows.append(("turn-side verdict", s.turn_verdict))
+    return rows
+
+
+def write_report(s: MissionSummary, out_dir: str | Path, title: str = "OEI demo mission"
+                 ) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    d = s.series
+    figs = []
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    a1.plot(d["t_s"], d["altitude_m"] / 0.3048)
+    a1.set(ylabel="pressure altitude (ft)", title="altitude")
+    a2.plot(d["t_s"], d["tas_mps"] / KT, label="flown TAS")
+    a2.plot(d["adv_t_s"], d["target_tas_mps"] / KT, label="advised target")
+    a2.plot(d["adv_t_s"], d["best_endurance_tas_mps"] / KT, ":", label="best endurance")
+    a2.plot(d["adv_t_s"], d["best_range_tas_mps"] / KT, ":", label="best range")
+    a2.set(xlabel="sim time (s)", ylabel="kt", title="speed: flown vs advised")
+    a2.legend(fontsize=8)
+    fig.tight_layout()
+    figs.append(("speed.png", fig))
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    a1.plot(d["ctl_t_s"], np.degrees(d["used_rudder_rad"]), label="rudder used (JSBSim)")
+    a1.plot(d["trim_t_s"], np.degrees(d["advised_rudder_rad"]), label="rudder advised")
+    a1.plot(d["ctl_t_s"], np.degrees(d["used_aileron_rad"]), label="aileron used")
+    a1.plot(d["trim_t_s"], np.degrees(d["advised_aileron_rad"]), label="aileron advised")
+    a1.set(ylabel="deg", title="controls: advised (straight-flight trim) vs used")
+    a1.legend(fontsize=8)
+    a2.plot(d["t_s"], np.degrees(d["roll_rad"]), label="bank")
+    a2.plot(d["adv_t_s"], d["perf_factor"] * 10, label="perf factor x10")
+    a2.set(xlabel="sim time (s)", title="bank and perf factor")
+    a2.legend(fontsize=8)
+    fig.tight_layout()
+    figs.append(("controls.png", fig))
+    for name, fig in figs:
+        fig.savefig(out / name, dpi=100)
+        plt.close(fig)
+    lines = [f"# {title}", "", "| | |", "| --- | --- |"]
+    lines += [f"| {k} | {v} |" for k, v in summary_rows(s)]
+    lines += ["", "![speed](speed.png)", "", "![controls](controls.png)", ""]
+    page = out / "report.md"
+    page.write_text("\n".join(lines))
+    return page

@@ -1,0 +1,162 @@
+"""Issue 6: the recorder and the player as ROS 2 processes over real DDS."""
+
+from __future__ import annotations
+
+import math
+import signal
+from pathlib import Path
+
+import numpy as np
+import pytest
+from oei_advisor_msgs.msg import AirData, SpeedAdvisory
+from rclpy.serialization import deserialize_message, serialize_message
+from ros_harness import LATCHED, SENSOR, Harness, start_process, stop_process
+from rosbags.highlevel import AnyReader
+
+from oei_advisor.bag.qos import OfferedQos
+from oei_advisor.bag.reader import read_bag
+from oei_advisor.bag.writer import BagWriter
+from oei_advisor.cli.bag import main as bag_main
+from oei_advisor.nodes.conversions import stamp_to_s
+
+pytestmark = pytest.mark.dds
+BAGS = Path(__file__).resolve().parents[1] / "bags"
+
+
+def _wait_subscribed(h: Harness, pub, timeout_s: float = 20.0) -> None:
+    assert h.spin_until(lambda: pub.get_subscription_count() > 0, timeout_s), "no subscriber"
+    h.spin_for(0.3)
+
+
+def test_record_sigint_finishes_the_file(tmp_path: Path) -> None:
+    h = Harness()
+    latched = h.node.create_publisher(SpeedAdvisory, "rec_test/latched", LATCHED)
+    latched.publish(SpeedAdvisory(target_mach=0.42))          # before the recorder exists
+    pub = h.node.create_publisher(AirData, "rec_test/air", SENSOR)
+    bag = tmp_path / "rec"
+    proc = start_process("oei-record", "-o", str(bag), "/rec_test/air", "/rec_test/latched")
+    # oei-record takes its topics before --ros-args; start_process puts --ros-args first only
+    # when given ros args, so this call passes the topics straight through
+    try:
+        _wait_subscribed(h, pub)
+        for i in range(200):
+            msg = AirData(mach=0.4, pressure_altitude_m=float(i))
+            msg.header.stamp.sec = 100 + i
+            pub.publish(msg)
+            h.spin_for(0.005)
+        h.spin_for(0.5)
+    finally:
+        code = stop_process(proc, signal.SIGINT)
+        h.close()
+    assert code == 0
+    b = read_bag(bag, strict=True)
+    air = b.topic_messages("/rec_test/air")
+    assert len(air) == 200
+    assert [deserialize_message(m.data, AirData).pressure_altitude_m for m in air] == \
+        [float(i) for i in range(200)]
+    assert all(m.publish_time_ns > 0 for m in air)
+    lat = b.topic_messages("/rec_test/latched")
+    assert len(lat) == 1 and deserialize_message(lat[0].data, SpeedAdvisory).target_mach == 0.42
+    assert b.channels["/rec_test/latched"].qos[0].latched
+
+
+def test_record_kill_9_then_recover(tmp_path: Path) -> None:
+    h = Harness()
+    pub = h.node.create_publisher(AirData, "kill_test/air", SENSOR)
+    bag = tmp_path / "killed"
+    proc = start_process("oei-record", "-o", str(bag), "/kill_test/air", "--flush-period",
+                         "0.2")
+    try:
+        _wait_subscribed(h, pub)
+        for i in range(400):
+            pub.publish(AirData(mach=0.4, pressure_altitude_m=float(i)))
+            h.spin_for(0.005)
+        h.spin_for(0.6)                     # past a flush period
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    finally:
+        h.close()
+    damaged = read_bag(bag)
+    assert not damaged.intact
+    assert len(damaged.messages) >= 300       # all but the last flush period's worth
+    out = tmp_path / "recovered"
+    assert bag_main(["recover", str(bag), str(out)]) == 0
+    with AnyReader([out]) as reader:
+        alts = [reader.deserialize(raw, c.msgtype).pressure_altitude_m
+                for c, _, raw in reader.messages()]
+    assert alts == [float(i) for i in range(len(alts))]
+
+
+def test_player_timing_and_clock(tmp_path: Path) -> None:
+    """At rate 1 the player's send intervals (DDS source timestamps) are within 1 ms p99 of
+    the recorded 20 ms spacing; /clock carries the bag's time."""
+    from rosgraph_msgs.msg import Clock
+
+    bag = tmp_path / "timing"
+    t0 = 1_800_000_000_000_000_000
+    with BagWriter(bag) as w:
+        w.add_topic("/timing/air", "oei_advisor_msgs/msg/AirData", [OfferedQos()])
+        for i in range(300):
+            w.write("/timing/air", serialize_message(AirData(pressure_altitude_m=float(i))),
+                    t0 + i * 20_000_000)
+    h = Harness()
+    got: list[tuple[float, int]] = []
+    clocks: list[float] = []
+    h.node.create_subscription(
+        AirData, "timing/air",
+        lambda m, info: got.append((m.pressure_altitude_m, info["source_timestamp"])), SENSOR)
+    h.node.create_subscription(Clock, "/clock", lambda c: clocks.append(stamp_to_s(c.clock)), 10)
+    proc = start_process("oei-play", str(bag), "--clock", "--delay", "2.0")
+    try:
+        assert h.spin_until(lambda: len(got) >= 300 or proc.poll() is not None, 60.0)
+        h.spin_for(0.5)
+    finally:
+        code = stop_process(proc)
+        h.close()
+    assert code == 0
+    assert [g[0] for g in got] == [float(i) for i in range(300)]
+    sent = np.array([g[1] for g in got], dtype=float) * 1e-9
+    error_ms = np.abs(np.diff(sent) - 0.020) * 1e3
+    p99 = float(np.percentile(error_ms, 99))
+    print(f"\nplayer interval error at rate 1: p50 {np.median(error_ms):.3f} ms, p99 {p99:.3f} ms")
+    assert p99 <= 1.0
+    assert clocks and t0 * 1e-9 - 1 <= clocks[-1] <= t0 * 1e-9 + 7
+
+
+def test_replay_over_dds_through_the_player() -> None:
+    """The cruise-failure bag's inputs, played with /clock into a fresh advisor node, give the
+    advisories the bag recorded (same stamps), within the replay tolerances."""
+    bag_dir = BAGS / "cruise_failure_10kft"
+    recorded = {}
+    for m in read_bag(bag_dir, strict=True).topic_messages("/advisor/speed"):
+        s = deserialize_message(m.data, SpeedAdvisory)
+        recorded.setdefault(round(stamp_to_s(s.header.stamp) * 1e3), s)
+    advisor = start_process("oei-advisor-node", "-p", "use_sim_time:=true",
+                            "-p", "advisory_rate_hz:=1.0")
+    h = Harness()
+    got: list[SpeedAdvisory] = []
+    h.node.create_subscription(SpeedAdvisory, "advisor/speed", got.append, LATCHED)
+    h.spin_for(2.0)
+    player = start_process("oei-play", str(bag_dir), "--clock", "--rate", "8",
+                           "--topics", "/air_data", "/engine_state", "--duration", "150",
+                           "--delay", "1.0")
+    try:
+        assert h.spin_until(lambda: player.poll() is not None, 120.0)
+        h.spin_for(1.0)
+    finally:
+        stop_process(player)
+        h.close()
+        assert stop_process(advisor) == 0
+    matched = 0
+    for s in got:
+        r = recorded.get(round(stamp_to_s(s.header.stamp) * 1e3))
+        if r is None or r.status.validity != 0 or s.status.validity != 0:
+            continue
+        matched += 1
+        for name, tol in (("best_range_mach", 3e-3), ("best_endurance_mach", 3e-3),
+                          ("target_mach", 3e-3), ("stall_tas_mps", 0.5),
+                          ("ceiling_pressure_altitude_m", 30.0)):
+            a, b = getattr(r, name), getattr(s, name)
+            assert (math.isnan(a) and math.isnan(b)) or abs(a - b) <= tol, (name, a, b)
+        assert r.operative_engine_count == s.operative_engine_count
+    assert matched >= 15, f"only {matched} advisories matched a recorded stamp"
