@@ -29,6 +29,7 @@ ROSDEP_KEYS = {
     "mcap": "python3-mcap-pip",
     "mcap_ros2": "python3-mcap-ros2-support-pip",
     "zstandard": "python3-zstandard",
+    "ament_index_python": "ament_index_python",
 }
 
 

@@ -174,9 +174,12 @@ def replay(bag: Bag, config: AdvisorConfig | None = None, variant: str = "correc
         checks = [(speed_topic, rec, speed, SPEED_TOLERANCES)]
         rec_trim = trims.get(key, [])[k:k + 1]
         rec_turn = turns.get(key, [])[k:k + 1]
-        if rec_trim and rec.status.validity != 2:
+        # a latched snapshot taken as the recorder joined can hold the speed advisory of one
+        # cycle and the trim/turn of the next: only pair advisories of the same validity
+        valid = rec.status.validity != 2
+        if rec_trim and valid and rec_trim[0].status.validity != 2:
             checks.append((trim_topic, rec_trim[0], trim, TRIM_TOLERANCES))
-        if rec_turn and rec.status.validity != 2:
+        if rec_turn and valid and rec_turn[0].status.validity != 2:
             checks.append((turn_topic, rec_turn[0], turn, TURN_TOLERANCES))
         for topic, a, b, tolerances in checks:
             for name, abs_tol, rel_tol in tolerances:

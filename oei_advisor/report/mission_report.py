@@ -134,16 +134,17 @@ def analyse(bag_path: str | Path, endurance_window_s: tuple[float, float] | None
         c_w = [c for c in ctl if inside(c)]
         w.flown_tas_mps = _mean([a.true_airspeed_mps for a in a_w])
         w.advised_tas_mps = _mean([s.target_tas_mps for s in s_w])
+        # predicted (model x perf factor) and achieved (measured burn) at the window's end:
+        # the endurance on the fuel then left above the reserve, and the specific range
         ff = _mean([sum(x.fuel_flow_kgps for x in e.engines) for e in e_w])
-        usable = _mean([e.fuel_mass_kg for e in e_w[:1]]) - reserve_kg
+        usable = _mean([e.fuel_mass_kg for e in e_w[-1:]]) - reserve_kg
         w.achieved_endurance_s = usable / ff if ff > 0 else float("nan")
         w.achieved_sr_mpkg = w.flown_tas_mps / ff if ff > 0 else float("nan")
-        objective_end = [s.best_endurance_endurance_s if s.objective == 1 else
-                         s.best_range_endurance_s for s in s_w]
-        objective_sr = [s.best_endurance_specific_range_mpkg if s.objective == 1 else
-                        s.best_range_specific_range_mpkg for s in s_w]
-        w.predicted_endurance_s = _mean(objective_end[:1])
-        w.predicted_sr_mpkg = _mean(objective_sr)
+        last = s_w[-1:]
+        w.predicted_endurance_s = _mean([s.best_endurance_endurance_s if s.objective == 1 else
+                                         s.best_range_endurance_s for s in last])
+        w.predicted_sr_mpkg = _mean([s.best_endurance_specific_range_mpkg if s.objective == 1
+                                     else s.best_range_specific_range_mpkg for s in last])
         w.advised_rudder_rad = _mean([t.present.rudder_rad for t in t_w])
         w.advised_aileron_rad = _mean([t.present.aileron_rad for t in t_w])
         w.used_rudder_rad = _mean([c.rudder_rad for c in c_w])
