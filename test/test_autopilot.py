@@ -73,11 +73,17 @@ def test_integrators_are_clamped() -> None:
 def test_speed_protection_trades_height_for_speed() -> None:
     g = Autopilot().gains
     deficit = 20.0
-    # too slow: even with the target altitude above, the pitch command goes nose-down
+    # too slow and not gaining speed: even with the target altitude above, nose down
     slow = Autopilot().update(level(tas_mps=150.0 - deficit), targets(altitude_m=3050.0), 0.01)
     ok = Autopilot().update(level(tas_mps=150.0), targets(altitude_m=3050.0), 0.01)
     assert slow.elevator > ok.elevator
     assert deficit > g.speed_protection_margin_mps
+    # accelerating toward a new, higher target speed is not a reason to descend
+    stuck, gaining = Autopilot(), Autopilot()
+    for i in range(600):
+        stuck.update(level(tas_mps=130.0), targets(altitude_m=3050.0), 0.01)
+        gaining.update(level(tas_mps=130.0 + 0.5 * i * 0.01), targets(altitude_m=3050.0), 0.01)
+    assert stuck.vertical_speed_command_mps < 0 < gaining.vertical_speed_command_mps
 
 
 def test_roll_loop_converges_on_a_toy_plant() -> None:

@@ -72,7 +72,7 @@ class Gains:
     k_alt_per_s: float = 0.12
     max_vs_mps: float = 8.0
     k_vs_rad_per_mps: float = 0.012
-    ki_vs_rad_per_m: float = 0.002
+    ki_vs_rad_per_m: float = 0.004
     max_pitch_int_rad: float = 0.15
     k_pitch: float = 3.0
     k_q: float = 1.2
@@ -88,6 +88,8 @@ class Gains:
     max_bank_int: float = 0.4
     speed_protection_margin_mps: float = 6.0
     k_speed_protection_per_s: float = 0.6
+    speed_protection_min_accel_mps2: float = 0.05
+    accel_filter_s: float = 2.0
     # speed -> throttle
     k_speed_per_mps: float = 0.05
     ki_speed_per_m: float = 0.01
@@ -109,7 +111,10 @@ class Autopilot:
     _i_bank: float = 0.0
     _i_speed: float = 0.0
     _i_rudder: float = 0.0
+    _last_tas: float = float("nan")
+    _accel_mps2: float = 0.0
     bank_command_rad: float = 0.0
+    vertical_speed_command_mps: float = 0.0
 
     def reset_lateral(self) -> None:
         self._i_heading = self._i_bank = self._i_rudder = 0.0
@@ -120,11 +125,17 @@ class Autopilot:
             raise ValueError(f"lateral mode {t.lateral_mode!r} not in {LATERAL_MODES}")
         # -- longitudinal: altitude hold through vertical speed and pitch attitude ----------
         vs_cmd = _clamp(g.k_alt_per_s * (t.altitude_m - s.altitude_m), -g.max_vs_mps, g.max_vs_mps)
-        # speed protection: too slow with the throttle at its stop -> give up height for speed
-        # (the drift-down when one engine cannot hold the altitude)
+        # speed protection: too slow and not gaining speed -> give up height for speed (the
+        # drift-down when one engine cannot hold the altitude). Accelerating toward a new,
+        # higher target is not a reason to descend.
+        if math.isfinite(self._last_tas):
+            raw = (s.tas_mps - self._last_tas) / dt if dt > 0 else 0.0
+            self._accel_mps2 += (raw - self._accel_mps2) * min(dt / g.accel_filter_s, 1.0)
+        self._last_tas = s.tas_mps
         deficit = t.tas_mps - s.tas_mps - g.speed_protection_margin_mps
-        if deficit > 0:
+        if deficit > 0 and self._accel_mps2 < g.speed_protection_min_accel_mps2:
             vs_cmd = min(vs_cmd, -g.k_speed_protection_per_s * deficit)
+        self.vertical_speed_command_mps = vs_cmd
         vs_err = vs_cmd - s.vertical_speed_mps
         self._i_vs = _clamp(self._i_vs + g.ki_vs_rad_per_m * vs_err * dt, -g.max_pitch_int_rad,
                             g.max_pitch_int_rad)
