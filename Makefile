@@ -57,6 +57,9 @@ lint: setup
 bags: setup
 	$(PY) tools/make_bags.py
 
+bench: setup
+	$(PY) tools/bench.py $(BENCH_ARGS)
+
 perf-tables: setup
 	$(VENV)/bin/oei-perf tables
 

@@ -1,0 +1,233 @@
+"""Benchmarks (make bench): measured here, printed, never asserted on.
+
+    python tools/bench.py [--seconds 60] [--only NAME ...]
+
+  compute     one full advisory computation (oei-perf bench), and a cached one
+  latency     input publish -> advisory receipt over DDS (advisor in its own process, inputs at
+              50 Hz), beside the bare rclpy one-hop latency measured in the same run
+  bridge      the sim bridge's speed in x real time while it publishes at 50 Hz
+  recorder    recorder throughput (small messages flat out; 10 topics x 100 Hz) and loss
+  replay      offline replay speed in x real time
+  player      player CPU use at rate 1
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+os.environ.setdefault("ROS_DOMAIN_ID", str(101 + os.getpid() % 50))
+RESULTS: list[tuple[str, str]] = []
+
+
+def report(name: str, value: str) -> None:
+    RESULTS.append((name, value))
+    print(f"{name:58} {value}", flush=True)
+
+
+def _cpu_s(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def bench_compute() -> None:
+    from oei_advisor.advisor import Advisor
+    from oei_advisor.advisor.inputs import SIDE_LEFT, SIDE_RIGHT, AirDataInput, EngineInput, \
+        EngineStateInput
+    from oei_advisor.perf.atmosphere import FT_TO_M
+    from oei_advisor.perf.model import EngineOut, PerformanceModel
+    from oei_advisor.perf.point import analyse_point
+
+    model = PerformanceModel()
+    for eo in (EngineOut.NONE, EngineOut.RIGHT):
+        analyse_point(model, 10000 * FT_TO_M, 60000.0, eo)
+        times = []
+        for i in range(200):
+            t0 = time.perf_counter()
+            analyse_point(model, 10000 * FT_TO_M + i, 60000.0 - i, eo)
+            times.append(time.perf_counter() - t0)
+        ms = np.array(times) * 1e3
+        report(f"compute: full advisory, engine out {eo.value}",
+               f"median {np.median(ms):.2f} ms, p99 {np.percentile(ms, 99):.2f} ms")
+    adv = Advisor()
+    times = []
+    for i in range(2000):
+        t = i * 0.02
+        adv.update_air_data(AirDataInput(t, 3048.0, 0.42))
+        adv.update_engine_state(EngineStateInput(t, (
+            EngineInput(0, SIDE_LEFT, True, 0.85, 0.7), EngineInput(1, SIDE_RIGHT, False, 0.1,
+                                                                      0.0)), 9000.0, 60000.0))
+        t0 = time.perf_counter()
+        adv.compute(t + 0.001)
+        times.append(time.perf_counter() - t0)
+    ms = np.array(times[100:]) * 1e3
+    report("compute: advisor core per input (cache hits and misses)",
+           f"median {np.median(ms):.2f} ms, p99 {np.percentile(ms, 99):.2f} ms")
+
+
+def bench_latency(seconds: float) -> None:
+    import rclpy
+    from oei_advisor_msgs.msg import AirData, EngineState, SpeedAdvisory
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import Header
+
+    sys.path.insert(0, str(ROOT / "test"))
+    from advisor_inputs import air, engines
+
+    from oei_advisor.nodes.conversions import air_data_to_msg, engine_state_to_msg, stamp_to_s
+
+    node_proc = subprocess.Popen([str(BIN / "oei-advisor-node"), "--ros-args", "-p",
+                                  "advisory_rate_hz:=50.0"], stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.DEVNULL)
+    echo = subprocess.Popen([sys.executable, str(ROOT / "tools" / "bench_echo.py")],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node("bench_latency", context=ctx)
+    ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    sensor = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    pub_air = node.create_publisher(AirData, "air_data", sensor)
+    pub_eng = node.create_publisher(EngineState, "engine_state", sensor)
+    pub_ping = node.create_publisher(Header, "bench/ping", sensor)
+    adv_lat: list[float] = []
+    hop_lat: list[float] = []
+    clock = node.get_clock()
+    now = lambda: clock.now().nanoseconds * 1e-9  # noqa: E731
+    node.create_subscription(SpeedAdvisory, "advisor/speed",
+                             lambda m: adv_lat.append(now() - stamp_to_s(m.header.stamp)),
+                             latched)
+    node.create_subscription(Header, "bench/pong",
+                             lambda m: hop_lat.append((now() - stamp_to_s(m.stamp)) / 2),
+                             sensor)
+    try:
+        t_end = time.monotonic() + 3.0
+        while time.monotonic() < t_end:
+            ex.spin_once(timeout_sec=0.01)
+        adv_lat.clear()
+        next_t = time.monotonic()
+        t_end = time.monotonic() + seconds
+        while time.monotonic() < t_end:
+            if time.monotonic() >= next_t:
+                t = now()
+                pub_air.publish(air_data_to_msg(air(t)))
+                pub_eng.publish(engine_state_to_msg(engines(t)))
+                h = Header()
+                h.stamp = clock.now().to_msg()
+                pub_ping.publish(h)
+                next_t += 0.02
+            ex.spin_once(timeout_sec=max(0.0, min(0.002, next_t - time.monotonic())))
+    finally:
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+        for p in (node_proc, echo):
+            p.send_signal(signal.SIGINT)
+            p.wait(timeout=10)
+    a = np.array(adv_lat) * 1e3
+    h = np.array(hop_lat) * 1e3
+    report(f"latency: input publish -> advisory receipt ({seconds:.0f} s, 50 Hz in, "
+           f"50 Hz advisories)", f"p50 {np.median(a):.2f} ms, p99 {np.percentile(a, 99):.2f} ms"
+           f" (n={len(a)})")
+    report("latency: bare rclpy one hop, same run (half a ping-pong)",
+           f"p50 {np.median(h):.3f} ms, p99 {np.percentile(h, 99):.3f} ms (n={len(h)})")
+
+
+def bench_bridge() -> None:
+    sim_s = 300.0
+    t0 = time.monotonic()
+    subprocess.run([str(BIN / "oei-sim-bridge"), "--ros-args", "-p", "real_time_factor:=0.0",
+                    "-p", f"duration_s:={sim_s}"], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    wall = time.monotonic() - t0
+    t0 = time.monotonic()
+    subprocess.run([str(BIN / "oei-sim-bridge"), "--ros-args", "-p", "real_time_factor:=0.0",
+                    "-p", "duration_s:=1.0"], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    startup = time.monotonic() - t0
+    report("sim bridge: speed while publishing at 50 Hz (rtf 0)",
+           f"{sim_s / max(wall - startup, 1e-9):.0f}x real time ({sim_s:.0f} s sim in "
+           f"{wall - startup:.1f} s wall, start-up {startup:.1f} s excluded)")
+
+
+def _record(topics: list[str], publisher_args: list[str], label: str) -> None:
+    from oei_advisor.bag.reader import read_bag
+
+    with tempfile.TemporaryDirectory() as tmp:
+        bag = Path(tmp) / "bench"
+        rec = subprocess.Popen([str(BIN / "oei-record"), "-o", str(bag), *topics],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(2.0)
+        out = subprocess.run([sys.executable, str(ROOT / "tools" / "bench_publisher.py"),
+                              *publisher_args], capture_output=True, text=True, check=True)
+        sent, seconds = out.stdout.split()
+        time.sleep(1.0)
+        rec.send_signal(signal.SIGINT)
+        rec.wait(timeout=30)
+        b = read_bag(bag)
+        got = len(b.messages)
+        size = sum(len(m.data) for m in b.messages)
+        span = b.duration_s or float(seconds)
+        report(f"recorder: {label}", f"{got / span:,.0f} msg/s, {size / span / 1e6:.2f} MB/s, "
+               f"{int(sent) - got} lost of {int(sent)}")
+
+
+def bench_recorder() -> None:
+    _record(["/bench/t0"], ["flat", "1", "10"], "small messages flat out, 1 topic")
+    _record([f"/bench/t{i}" for i in range(10)], ["rate", "10", "20"], "10 topics x 100 Hz")
+
+
+def bench_replay() -> None:
+    from oei_advisor.bag.reader import read_bag
+    from oei_advisor.bag.replay import replay
+
+    bag = read_bag(ROOT / "bags" / "oei_loiter", strict=True)
+    t0 = time.perf_counter()
+    replay(bag)
+    wall = time.perf_counter() - t0
+    report("offline replay (oei_loiter, 700 s, 1 Hz advisories, 20 Hz inputs)",
+           f"{bag.duration_s / wall:.0f}x real time ({wall:.1f} s)")
+
+
+def bench_player() -> None:
+    seconds = 20.0
+    p = subprocess.Popen([str(BIN / "oei-play"), str(ROOT / "bags" / "oei_loiter"), "--clock",
+                          "--duration", str(seconds), "--delay", "0"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
+    c0, t0 = _cpu_s(p.pid), time.monotonic()
+    time.sleep(seconds - 3.0)
+    c1, t1 = _cpu_s(p.pid), time.monotonic()
+    p.wait(timeout=60)
+    report("player: CPU at rate 1 (oei_loiter: 3 topics at 20 Hz + /clock 100 Hz)",
+           f"{100 * (c1 - c0) / (t1 - t0):.1f} % of one core")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seconds", type=float, default=60.0, help="latency run length")
+    ap.add_argument("--only", nargs="*", default=None)
+    args = ap.parse_args()
+    benches = {"compute": bench_compute, "latency": lambda: bench_latency(args.seconds),
+               "bridge": bench_bridge, "recorder": bench_recorder, "replay": bench_replay,
+               "player": bench_player}
+    for name, fn in benches.items():
+        if args.only is None or name in args.only:
+            fn()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
