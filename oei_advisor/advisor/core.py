@@ -16,7 +16,7 @@ from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput
 from oei_advisor.advisor.perf_factor import PerfFactorEstimator
 from oei_advisor.aircraft.loader import Aircraft, load_aircraft
 from oei_advisor.perf.atmosphere import cas_from_mach, isa
-from oei_advisor.perf.cruise import Objective, Schedule
+from oei_advisor.perf.cruise import Objective, Optimum, Schedule
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.point import PointAnalysis, TrimState, analyse_point, trim_state
 from oei_advisor.perf.turning import TurnRecommendation, TurnSide
@@ -51,17 +51,10 @@ class AdvisorConfig:
     perf_factor_tau_s: float = 30.0
 
 
-@dataclass(frozen=True)
-class OptimumAdvice:
-    mach: float
-    tas_mps: float
-    range_m: float
-    endurance_s: float
-    specific_range_mpkg: float
-    fuel_flow_kgps: float
-
-
-NAN_OPTIMUM = OptimumAdvice(*(float("nan"),) * 6)
+def _no_optimum(objective: Objective) -> Optimum:
+    """What an optimum reads as when there is none (no sustainable speed, or no inputs)."""
+    nan = float("nan")
+    return Optimum(objective, nan, nan, nan, nan, nan, nan, False, "")
 
 
 @dataclass(frozen=True)
@@ -75,8 +68,8 @@ class SpeedAdvice:
     target_mach: float = float("nan")
     target_tas_mps: float = float("nan")
     target_cas_mps: float = float("nan")
-    best_range: OptimumAdvice = NAN_OPTIMUM
-    best_endurance: OptimumAdvice = NAN_OPTIMUM
+    best_range: Optimum = field(default_factory=lambda: _no_optimum(Objective.RANGE))
+    best_endurance: Optimum = field(default_factory=lambda: _no_optimum(Objective.ENDURANCE))
     stall_tas_mps: float = float("nan")
     vmca_tas_mps: float = float("nan")
     min_level_tas_mps: float = float("nan")
@@ -350,10 +343,8 @@ class Advisor:
             notes.append(f"present speed {v:.0f} m/s is below the clean stall speed")
         p_pa = float(isa(air.pressure_altitude_m).pressure_pa)
 
-        def advice(o) -> OptimumAdvice:
-            return OptimumAdvice(o.mach, o.tas_mps, o.range_m, o.endurance_s,
-                                 o.specific_range_mpkg, o.fuel_flow_kgps) if o.feasible else \
-                NAN_OPTIMUM
+        def advice(o: Optimum) -> Optimum:
+            return o if o.feasible else _no_optimum(o.objective)
 
         gain, oei_end, oei_hold = float("nan"), float("nan"), False
         if shutdown is not None:

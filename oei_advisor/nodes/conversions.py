@@ -21,13 +21,13 @@ from oei_advisor_msgs.msg import (
 from oei_advisor.advisor.core import (
     Advisories,
     DiagnosticEntry,
-    OptimumAdvice,
     SpeedAdvice,
     Status,
     TrimAdvice,
     TurnAdvice,
 )
 from oei_advisor.advisor.inputs import AirDataInput, EngineInput, EngineStateInput
+from oei_advisor.perf.cruise import Optimum
 from oei_advisor.perf.point import TrimState
 from oei_advisor.perf.turning import SideMargins
 
@@ -94,7 +94,7 @@ def _status(status: Status) -> AdvisoryStatus:
     return AdvisoryStatus(validity=int(status.validity), reason=status.reason)
 
 
-def _optimum(msg: SpeedAdvisory, prefix: str, o: OptimumAdvice) -> None:
+def _optimum(msg: SpeedAdvisory, prefix: str, o: Optimum) -> None:
     setattr(msg, f"{prefix}_mach", o.mach)
     setattr(msg, f"{prefix}_tas_mps", o.tas_mps)
     setattr(msg, f"{prefix}_range_m", o.range_m)
