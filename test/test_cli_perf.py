@@ -49,7 +49,7 @@ def test_tables_json_has_deviation(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["tables", "--model", "thesis", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)["rows"]
     tables = {r["table"] for r in rows}
-    assert {"11", "12", "13", "14", "15", "17/18", "19/20", "21", "22", "23"} <= tables
+    assert {"11", "12", "13", "14", "15", "16", "17/18", "19/20", "21", "22", "23"} <= tables
     r = next(r for r in rows if r["table"] == "12" and r["quantity"] == "best range"
              and r["condition"].startswith("10000"))
     assert r["thesis"] == 1527

@@ -90,6 +90,15 @@ def reproduce(model: PerformanceModel) -> list[Row]:
                  Row("15", c, "best endurance", "h", e.endurance_s / HOURS, end),
                  Row("15", c, "best-range Mach", "Mach", r.mach, m_r),
                  Row("15", c, "best-endurance Mach", "Mach", e.mach, m_e)]
+    # Table 16: OEI over AEO best range and best endurance (the thesis: +2-5 %, +11-15 %)
+    aeo = {(r.condition.split()[0], r.quantity): r.model for r in rows if r.table == "12"}
+    oei = {(r.condition.split()[0], r.quantity): r.model for r in rows if r.table == "15"}
+    for ft in (0, 5000, 10000):
+        for quantity, col_a, col_o in (("best range", 0, 0), ("best endurance", 1, 1)):
+            key = (str(ft), quantity)
+            thesis_ratio = T15[ft][col_o] / T12[ft][col_a]
+            rows.append(Row("16", f"{ft} ft", f"OEI/AEO {quantity}", "-",
+                            oei[key] / aeo[key], thesis_ratio))
     rows.append(Row("15", "OEI", "ceiling at MTOW", "ft",
                     ceiling_m(model, MTOW_KG, EngineOut.RIGHT) / FT_TO_M, 12000))
     h10 = 10000 * FT_TO_M
