@@ -128,12 +128,15 @@ def test_player_timing_and_clock(tmp_path: Path) -> None:
 
 def test_replay_over_dds_through_the_player() -> None:
     """The cruise-failure bag's inputs, played with /clock into a fresh advisor node, give the
-    advisories the bag recorded (same stamps), within the replay tolerances."""
+    advisories the bag recorded, within the replay tolerances. The fresh node's timer runs at
+    its own phase, so each advisory is paired with the recorded one whose input stamp is
+    nearest (within 0.55 s: the advisories come at 1 Hz); the perf factor starts afresh, so
+    only what it does not scale is compared (optimum Mach numbers, stall speed, ceiling,
+    engine count)."""
     bag_dir = BAGS / "cruise_failure_10kft"
-    recorded = {}
-    for m in read_bag(bag_dir, strict=True).topic_messages("/advisor/speed"):
-        s = deserialize_message(m.data, SpeedAdvisory)
-        recorded.setdefault(round(stamp_to_s(s.header.stamp) * 1e3), s)
+    recorded_list = [deserialize_message(m.data, SpeedAdvisory)
+                     for m in read_bag(bag_dir, strict=True).topic_messages("/advisor/speed")]
+    rec_stamps = np.array([stamp_to_s(r.header.stamp) for r in recorded_list])
     advisor = start_process("oei-advisor-node", "-p", "use_sim_time:=true",
                             "-p", "advisory_rate_hz:=1.0")
     h = Harness()
@@ -152,9 +155,13 @@ def test_replay_over_dds_through_the_player() -> None:
         assert stop_process(advisor) == 0
     matched = 0
     for s in got:
-        r = recorded.get(round(stamp_to_s(s.header.stamp) * 1e3))
-        if r is None or r.status.validity != 0 or s.status.validity != 0:
+        i = int(np.argmin(np.abs(rec_stamps - stamp_to_s(s.header.stamp))))
+        r = recorded_list[i]
+        gap = abs(rec_stamps[i] - stamp_to_s(s.header.stamp))
+        if gap > 0.55 or r.status.validity != 0 or s.status.validity != 0:
             continue
+        if r.operative_engine_count != s.operative_engine_count and gap > 0.02:
+            continue                 # the shutdown fell between the two advisories' inputs
         matched += 1
         for name, tol in (("best_range_mach", 3e-3), ("best_endurance_mach", 3e-3),
                           ("target_mach", 3e-3), ("stall_tas_mps", 0.5),
@@ -162,4 +169,5 @@ def test_replay_over_dds_through_the_player() -> None:
             a, b = getattr(r, name), getattr(s, name)
             assert (math.isnan(a) and math.isnan(b)) or abs(a - b) <= tol, (name, a, b)
         assert r.operative_engine_count == s.operative_engine_count
-    assert matched >= 15, f"only {matched} advisories matched a recorded stamp"
+    print(f"\nreplay through the player: {matched} of {len(got)} advisories compared")
+    assert matched >= 100, f"only {matched} advisories matched a recorded one"

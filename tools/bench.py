@@ -43,8 +43,13 @@ def _cpu_s(pid: int) -> float:
 
 def bench_compute() -> None:
     from oei_advisor.advisor import Advisor
-    from oei_advisor.advisor.inputs import SIDE_LEFT, SIDE_RIGHT, AirDataInput, EngineInput, \
-        EngineStateInput
+    from oei_advisor.advisor.inputs import (
+        SIDE_LEFT,
+        SIDE_RIGHT,
+        AirDataInput,
+        EngineInput,
+        EngineStateInput,
+    )
     from oei_advisor.perf.atmosphere import FT_TO_M
     from oei_advisor.perf.model import EngineOut, PerformanceModel
     from oei_advisor.perf.point import analyse_point
