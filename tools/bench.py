@@ -4,7 +4,8 @@
 
   compute     one full advisory computation (oei-perf bench), and a cached one
   latency     input publish -> advisory receipt over DDS (advisor in its own process, inputs at
-              50 Hz), beside the bare rclpy one-hop latency measured in the same run
+              50 Hz, 50 Hz timer), beside the bare rclpy one-hop latency in the same run
+  latency_on_input   the same with publish_on_input (an advisory per input sample)
   bridge      the sim bridge's speed in x real time while it publishes at 50 Hz
   recorder    recorder throughput (small messages flat out; 10 topics x 100 Hz) and loss
   replay      offline replay speed in x real time
@@ -81,7 +82,7 @@ def bench_compute() -> None:
            f"median {np.median(ms):.2f} ms, p99 {np.percentile(ms, 99):.2f} ms")
 
 
-def bench_latency(seconds: float) -> None:
+def bench_latency(seconds: float, on_input: bool = False) -> None:
     import rclpy
     from oei_advisor_msgs.msg import AirData, EngineState, SpeedAdvisory
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -93,8 +94,9 @@ def bench_latency(seconds: float) -> None:
     from oei_advisor.nodes.conversions import air_data_to_msg, engine_state_to_msg, stamp_to_s
 
     node_proc = subprocess.Popen([str(BIN / "oei-advisor-node"), "--ros-args", "-p",
-                                  "advisory_rate_hz:=50.0"], stdout=subprocess.DEVNULL,
-                                 stderr=subprocess.DEVNULL)
+                                  "advisory_rate_hz:=50.0", "-p",
+                                  f"publish_on_input:={'true' if on_input else 'false'}"],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     echo = subprocess.Popen([sys.executable, str(ROOT / "tools" / "bench_echo.py")],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     ctx = rclpy.Context()
@@ -143,8 +145,9 @@ def bench_latency(seconds: float) -> None:
             p.wait(timeout=10)
     a = np.array(adv_lat) * 1e3
     h = np.array(hop_lat) * 1e3
-    report(f"latency: input publish -> advisory receipt ({seconds:.0f} s, 50 Hz in, "
-           f"50 Hz advisories)", f"p50 {np.median(a):.2f} ms, p99 {np.percentile(a, 99):.2f} ms"
+    mode = "on each input" if on_input else "50 Hz timer"
+    report(f"latency: input -> advisory receipt ({seconds:.0f} s, 50 Hz in, {mode})",
+           f"p50 {np.median(a):.2f} ms, p99 {np.percentile(a, 99):.2f} ms"
            f" (n={len(a)})")
     report("latency: bare rclpy one hop, same run (half a ping-pong)",
            f"p50 {np.median(h):.3f} ms, p99 {np.percentile(h, 99):.3f} ms (n={len(h)})")
@@ -226,6 +229,7 @@ def main() -> int:
     ap.add_argument("--only", nargs="*", default=None)
     args = ap.parse_args()
     benches = {"compute": bench_compute, "latency": lambda: bench_latency(args.seconds),
+               "latency_on_input": lambda: bench_latency(args.seconds, on_input=True),
                "bridge": bench_bridge, "recorder": bench_recorder, "replay": bench_replay,
                "player": bench_player}
     for name, fn in benches.items():

@@ -184,6 +184,8 @@ class Advisor:
             return
         if abs(state.stamp_s - air.stamp_s) > self.config.staleness_timeout_s:
             return
+        if not self.perf.wants(air.stamp_s):
+            return
         lf = self.model.level_flight(air.mach, air.pressure_altitude_m, state.gross_mass_kg,
                                      assessment.engine_out)
         # the air-data stamp times the sample: an engine_state that arrives with no newer
@@ -271,15 +273,16 @@ class Advisor:
         """Cached point analysis (and, with all engines running, the one-engine-out one)."""
         usable = self._usable_fuel(eng)
         # quantised so that a cache hit changes no prediction by more than ~0.05 %
+        # The perf factor is not in the key: it scales every fuel flow alike, so the optima
+        # do not move; _advise applies it to the cached (factor 1) figures.
         key = (engine_out, round(air.pressure_altitude_m / 5.0), round(eng.gross_mass_kg / 5.0),
-               round(usable / 5.0), self.config.schedule, round(self.perf.factor, 4),
-               round(self.config.turn_bank_rad, 4))
+               round(usable / 5.0), self.config.schedule, round(self.config.turn_bank_rad, 4))
         hit = self._cache.get(key)
         if hit is not None:
             self._cache.move_to_end(key)
             return hit
         kwargs = dict(usable_fuel_kg=usable, turn_bank_rad=self.config.turn_bank_rad,
-                      schedule=self.config.schedule, perf_factor=self.perf.factor)
+                      schedule=self.config.schedule, perf_factor=1.0)
         alt, mass = air.pressure_altitude_m, eng.gross_mass_kg
         point = analyse_point(self.model, alt, mass, engine_out, mach=air.mach, **kwargs)
         shutdown = None
@@ -343,15 +346,22 @@ class Advisor:
             notes.append(f"present speed {v:.0f} m/s is below the clean stall speed")
         p_pa = float(isa(air.pressure_altitude_m).pressure_pa)
 
+        pf = self.perf.factor
+
         def advice(o: Optimum) -> Optimum:
-            return o if o.feasible else _no_optimum(o.objective)
+            """The cached factor-1 optimum with the perf factor applied."""
+            if not o.feasible:
+                return _no_optimum(o.objective)
+            return replace(o, range_m=o.range_m / pf, endurance_s=o.endurance_s / pf,
+                           specific_range_mpkg=o.specific_range_mpkg / pf,
+                           fuel_flow_kgps=o.fuel_flow_kgps * pf)
 
         gain, oei_end, oei_hold = float("nan"), float("nan"), False
         if shutdown is not None:
             oei_hold = shutdown.drift_down.holdable and shutdown.best_endurance.feasible
             if oei_hold:
-                oei_end = shutdown.best_endurance.endurance_s
-                gain = oei_end / point.best_endurance.endurance_s - 1.0
+                oei_end = shutdown.best_endurance.endurance_s / pf
+                gain = shutdown.best_endurance.endurance_s / point.best_endurance.endurance_s - 1.0
         status = Status(validity, "; ".join(notes))
         speed = SpeedAdvice(
             stamp, status, cfg.objective, cfg.schedule, assessment.operative, self.perf.factor,

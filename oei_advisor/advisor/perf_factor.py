@@ -1,6 +1,8 @@
 """Online perf factor: measured over modelled fuel flow, filtered and bounded.
 
-Like the FMC's PERF FACTOR, but estimated in flight instead of typed in. Only steady,
+Like the FMC's PERF FACTOR, but estimated in flight instead of typed in. At most one sample per
+``min_interval_s`` of input time is used (plenty for a 30 s filter, and it keeps the model
+evaluation off the 50 Hz input path). Only steady,
 level, wings-level cruise samples update it (a climb, a turn or an acceleration burns fuel the
 level-flight model does not predict). A first-order filter with time constant ``tau_s`` in the
 input's own time base (so it works in accelerated sim time) smooths it; it stays within
@@ -24,6 +26,7 @@ class PerfFactorEstimator:
     mode: str = "estimate"
     fixed_value: float = 1.0
     tau_s: float = 30.0
+    min_interval_s: float = 0.5      # at most one sample per 0.5 s of input time
     min_factor: float = 0.7
     max_factor: float = 1.6
     value: float = 1.0
@@ -34,6 +37,14 @@ class PerfFactorEstimator:
     def __post_init__(self) -> None:
         if self.mode not in MODES:
             raise ValueError(f"perf factor mode {self.mode!r} not in {MODES}")
+
+    def wants(self, stamp_s: float) -> bool:
+        """Whether a sample stamped ``stamp_s`` would be looked at (lets the caller skip the
+        model evaluation for the ones that would not)."""
+        if self.mode != "estimate" or stamp_s == self.last_stamp_s:
+            return False
+        return not (math.isfinite(self.last_stamp_s) and
+                    0 <= stamp_s - self.last_stamp_s < self.min_interval_s)
 
     @property
     def factor(self) -> float:
@@ -50,7 +61,7 @@ class PerfFactorEstimator:
                mach: float, vertical_speed_mps: float, roll_rad: float) -> bool:
         """Feed one sample (``stamp_s``: the air data's stamp); returns True when it was used.
         A sample with the same stamp as the previous one is a repeat and is ignored."""
-        if stamp_s == self.last_stamp_s:
+        if not self.wants(stamp_s) and self.mode == "estimate":
             return False
         steady = self.steady(stamp_s, mach, vertical_speed_mps, roll_rad)
         dt = stamp_s - self.last_stamp_s if math.isfinite(self.last_stamp_s) else 0.0

@@ -85,6 +85,8 @@ PARAMETERS: dict[str, tuple[Any, str, dict]] = {
                           {"floating_point_range": _float_range(0.7, 1.6)}),
     "perf_factor_time_constant_s": (30.0, "perf factor filter time constant (input time)",
                                     {"floating_point_range": _float_range(1.0, 3600.0)}),
+    "publish_on_input": (False, "also compute and publish on every engine_state sample (lowest "
+                         "latency; the timer still runs)", {}),
     "frame_id": ("base_link", "frame_id of the advisories' headers", {"read_only": True}),
 }
 
@@ -101,6 +103,7 @@ class AdvisorNode(Node):
             raise ValueError(f"model_variant must be one of {VARIANTS}, not {variant!r}")
         self.advisor = Advisor(self._config_from_parameters({}), load_aircraft(path), variant)
         self.frame_id = self.get_parameter("frame_id").value
+        self.publish_on_input = bool(self.get_parameter("publish_on_input").value)
         self.pub_speed = self.create_publisher(SpeedAdvisory, "advisor/speed", ADVISORY_QOS)
         self.pub_trim = self.create_publisher(TrimAdvisory, "advisor/trim", ADVISORY_QOS)
         self.pub_turn = self.create_publisher(TurnAdvisory, "advisor/turn", ADVISORY_QOS)
@@ -146,6 +149,8 @@ class AdvisorNode(Node):
             return SetParametersResult(successful=True)
         changes = {f: getattr(config, f) for f in config.__dataclass_fields__}
         self.advisor.reconfigure(**changes)
+        if "publish_on_input" in overrides:
+            self.publish_on_input = bool(overrides["publish_on_input"])
         if "advisory_rate_hz" in overrides:
             self.timer.cancel()
             self.destroy_timer(self.timer)
@@ -158,8 +163,9 @@ class AdvisorNode(Node):
         self.advisor.update_air_data(air_data_from_msg(msg))
 
     def _on_engine_state(self, msg: EngineState) -> None:
-        if self.advisor.update_engine_state(engine_state_from_msg(msg)):
-            self.publish_advisories()          # engine configuration changed: at once
+        changed = self.advisor.update_engine_state(engine_state_from_msg(msg))
+        if changed or self.publish_on_input:   # engine configuration changed: at once
+            self.publish_advisories()
 
     def publish_advisories(self) -> None:
         now_s = self.get_clock().now().nanoseconds * 1e-9
