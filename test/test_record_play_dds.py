@@ -123,7 +123,9 @@ def test_player_timing_and_clock(tmp_path: Path) -> None:
     p99 = float(np.percentile(error_ms, 99))
     print(f"\nplayer interval error at rate 1: p50 {np.median(error_ms):.3f} ms, p99 {p99:.3f} ms")
     assert p99 <= 1.0
-    assert clocks and t0 * 1e-9 - 1 <= clocks[-1] <= t0 * 1e-9 + 7
+    # /clock carried the bag's time (other players in this test run have other bag times)
+    ours = [c for c in clocks if t0 * 1e-9 - 1 <= c <= t0 * 1e-9 + 7]
+    assert len(ours) > 100
 
 
 def test_replay_over_dds_through_the_player() -> None:

@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 194049999953
+    nanoseconds: 192399999857
   starting_time:
-    nanoseconds_since_epoch: 1797077687154082298
-  message_count: 12118
+    nanoseconds_since_epoch: 1797079994844095230
+  message_count: 12019
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 3722
+    message_count: 3690
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -138,7 +138,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 3722
+    message_count: 3689
   - topic_metadata:
       name: /sim/control_surfaces
       type: oei_advisor_msgs/msg/ControlSurfaces
@@ -160,7 +160,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 3882
+    message_count: 3848
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -168,9 +168,9 @@ rosbag2_bagfile_information:
   files:
   - path: bad_data_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797077687154082298
+      nanoseconds_since_epoch: 1797079994844095230
     duration:
-      nanoseconds: 194049999953
-    message_count: 12118
+      nanoseconds: 192399999857
+    message_count: 12019
   custom_data: {}
   ros_distro: jazzy
