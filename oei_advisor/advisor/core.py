@@ -275,8 +275,10 @@ class Advisor:
         # quantised so that a cache hit changes no prediction by more than ~0.05 %
         # The perf factor is not in the key: it scales every fuel flow alike, so the optima
         # do not move; _advise applies it to the cached (factor 1) figures.
+        # The turn margins are evaluated at the present speed, hence the Mach in the key.
         key = (engine_out, round(air.pressure_altitude_m / 5.0), round(eng.gross_mass_kg / 5.0),
-               round(usable / 5.0), self.config.schedule, round(self.config.turn_bank_rad, 4))
+               round(usable / 5.0), round(air.mach / 0.005), self.config.schedule,
+               round(self.config.turn_bank_rad, 4))
         hit = self._cache.get(key)
         if hit is not None:
             self._cache.move_to_end(key)
