@@ -31,7 +31,9 @@ def demo_out(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_engine_out_detected_within_1_s(demo_out: Path) -> None:
     s = analyse(demo_out / "mission_bag")
-    assert math.isfinite(s.failure_s)        # the shutdown is in the bag (at 20 s sim time)
+    # the shutdown (20 s into the scenario) is in the bag; the bridge waits for the recorder,
+    # so the bag misses at most the first seconds
+    assert math.isfinite(s.failure_s) and 10.0 <= s.failure_s <= 20.5
     assert 0.0 <= s.detection_delay_s <= 1.0
 
 

@@ -76,7 +76,7 @@ def run_mission(scenario: str | Path, bag_dir: str | Path, rtf: float = 10.0,
     recorder_cmd = [_bin("oei-record"), "-o", str(bag_dir), *RECORDED_TOPICS,
                     "--ros-args", *sim_time]
     bridge_cmd = [_bin("oei-sim-bridge"), "--scenario", str(scenario), "--ros-args",
-                  "-p", f"real_time_factor:={rtf}"]
+                  "-p", f"real_time_factor:={rtf}", "-p", "wait_for_subscribers_s:=10.0"]
     for p in bridge_params or []:
         bridge_cmd += ["-p", p]
     procs = MissionProcesses(_start(advisor_cmd, logs / "advisor.log"),

@@ -26,8 +26,13 @@ from oei_advisor_msgs.msg import (
     TrimAdvisory,
 )
 from oei_advisor_msgs.srv import SetEngineFailure
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    ParameterDescriptor,
+    ParameterType,
+    ParameterValue,
+)
 from rcl_interfaces.msg import Parameter as ParameterMsg
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
@@ -46,30 +51,38 @@ LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 SIDES = (EngineStatus.SIDE_LEFT, EngineStatus.SIDE_RIGHT)
 SPIN_EVERY_PUBLISHES = 5
 
-PARAMETERS: dict[str, tuple[Any, str]] = {
-    "real_time_factor": (1.0, "1 = real time, N = N times faster, 0 = as fast as possible"),
-    "publish_rate_hz": (50.0, "air_data / engine_state rate in sim time"),
-    "altitude_m": (3048.0, "initial pressure altitude"),
-    "mach": (0.45, "initial Mach (ignored when cas_mps > 0)"),
-    "cas_mps": (0.0, "initial calibrated airspeed; 0 = use mach"),
-    "heading_deg": (90.0, "initial true heading"),
-    "gross_mass_kg": (60000.0, "initial gross mass"),
-    "fuel_mass_kg": (10000.0, "initial fuel mass"),
-    "oei_bank_deg": (5.0, "bank toward the live engine with one engine out (feed-forward in "
-                     "zero_sideslip mode, held in bank mode)"),
-    "lateral_mode": ("zero_sideslip", "OEI lateral mode: zero_sideslip | bank"),
-    "follow_advisor": (False, "fly the advised speed and bank"),
-    "scenario_file": ("", "YAML scenario to play; the node exits at its end"),
-    "advisor_node": ("/oei_advisor", "the advisor whose objective scenario events set"),
-    "duration_s": (0.0, "stop after this much sim time (0 = never, unless a scenario ends)"),
-}
+def _range(lo: float, hi: float) -> dict:
+    return {"floating_point_range": [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]}
 
+
+# name -> (default, description, extra descriptor fields)
+PARAMETERS: dict[str, tuple[Any, str, dict]] = {
+    "real_time_factor": (1.0, "1 = real time, N = N times faster, 0 = as fast as possible",
+                         _range(0.0, 1000.0)),
+    "publish_rate_hz": (50.0, "air_data / engine_state rate in sim time", _range(1.0, 120.0)),
+    "altitude_m": (3048.0, "initial pressure altitude", _range(0.0, 12000.0)),
+    "mach": (0.45, "initial Mach (ignored when cas_mps > 0)", _range(0.15, 0.85)),
+    "cas_mps": (0.0, "initial calibrated airspeed; 0 = use mach", _range(0.0, 200.0)),
+    "heading_deg": (90.0, "initial true heading", _range(0.0, 360.0)),
+    "gross_mass_kg": (60000.0, "initial gross mass", _range(40000.0, 70000.0)),
+    "fuel_mass_kg": (10000.0, "initial fuel mass", _range(0.0, 16000.0)),
+    "oei_bank_deg": (5.0, "bank toward the live engine with one engine out (feed-forward in "
+                     "zero_sideslip mode, held in bank mode)", _range(0.0, 10.0)),
+    "lateral_mode": ("zero_sideslip", "OEI lateral mode: zero_sideslip | bank", {}),
+    "follow_advisor": (False, "fly the advised speed and bank", {}),
+    "scenario_file": ("", "YAML scenario to play; the node exits at its end", {}),
+    "advisor_node": ("/oei_advisor", "the advisor whose objective scenario events set", {}),
+    "duration_s": (0.0, "stop after this much sim time (0 = never, unless a scenario ends)",
+                   _range(0.0, 1e6)),
+    "wait_for_subscribers_s": (0.0, "before flying, wait up to this long (wall time) for "
+                               "air_data and engine_state subscribers", _range(0.0, 60.0)),
+}
 
 class SimBridgeNode(Node):
     def __init__(self, scenario_path: str | None = None, **kwargs: Any) -> None:
         super().__init__("oei_sim_bridge", **kwargs)
-        for name, (default, text) in PARAMETERS.items():
-            self.declare_parameter(name, default, ParameterDescriptor(description=text))
+        for name, (default, text, extra) in PARAMETERS.items():
+            self.declare_parameter(name, default, ParameterDescriptor(description=text, **extra))
         p = lambda n: self.get_parameter(n).value  # noqa: E731
         path = scenario_path or p("scenario_file")
         self.scenario = load_scenario(path) if path else None
@@ -262,6 +275,12 @@ class SimBridgeNode(Node):
 
 
 def run(node: SimBridgeNode, executor: SingleThreadedExecutor) -> None:
+    wait = float(node.get_parameter("wait_for_subscribers_s").value)
+    deadline = time.monotonic() + wait
+    while wait > 0 and time.monotonic() < deadline and (
+            node.pub_air.get_subscription_count() == 0 or
+            node.pub_eng.get_subscription_count() == 0):
+        executor.spin_once(timeout_sec=0.05)
     wall0 = time.monotonic()
     sim0 = node.flight.time_s
     cycle = 0
