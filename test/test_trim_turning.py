@@ -121,3 +121,26 @@ def test_table25_coordinated_turn_needs_more_controls_than_trim(model: Performan
 def test_all_engines_operating_has_no_preference(model: PerformanceModel) -> None:
     turn = preferred_turn(model, 0.45, H10, 60000.0, EngineOut.NONE)
     assert turn.preferred is TurnSide.EITHER
+
+
+def test_minimum_turn_radius_eq46_to_48_consistent(model: PerformanceModel) -> None:
+    """Eq. 46-48: at V(Rmin) with n(Rmin) the level-turn radius V²/(g√(n²-1)) (Eq. 45 with
+    Eq. 40) is R_min, and a neighbouring speed, flown at its own sustained n, turns wider."""
+    from oei_advisor.perf.turning import minimum_turn_radius
+
+    thrust = 80_000.0
+    r_min, n_r, v_r = minimum_turn_radius(model, H10, 62820.0, thrust)
+    assert n_r > 1.0 and v_r > 0
+    g = 9.80665
+    assert v_r**2 / (g * math.sqrt(n_r**2 - 1.0)) == pytest.approx(r_min, rel=1e-9)
+    a = model.aircraft.aero
+    from oei_advisor.perf.atmosphere import isa
+
+    rho = float(isa(H10).density_kgpm3)
+    w_s = 62820.0 * g / model.wing_area_m2
+
+    def radius(v: float) -> float:      # Eq. 39 with thrust T, then Eq. 45/40
+        q = 0.5 * rho * v**2
+        n2 = q / (a.k_induced_clean * w_s) * (thrust / (62820.0 * g) - q * a.cd0_clean / w_s)
+        return v**2 / (g * math.sqrt(n2 - 1.0))
+    assert radius(v_r * 0.9) > r_min and radius(v_r * 1.1) > r_min

@@ -8,8 +8,6 @@ import math
 from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 
-import numpy as np
-
 from oei_advisor.advisor.engine_health import EngineAssessment, assess_engines
 from oei_advisor.advisor.input_checks import check_air_data, check_engine_state
 from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput
@@ -395,6 +393,3 @@ class Advisor:
                                   ("ceiling_m", f"{point.ceiling_m:.0f}")))
         return Advisories(self._now_s, speed, trim, turn, (*diagnostics, result), engine_out)
 
-
-def finite_or_nan(x: float) -> float:
-    return float(x) if np.isfinite(x) else float("nan")

@@ -3,7 +3,6 @@ complete records it finds, and says where and why it stopped."""
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -159,8 +158,3 @@ def read_bag(path: str | Path, *, strict: bool = False) -> Bag:
     messages.sort(key=lambda m: m.log_time_ns)
     return Bag(str(path), reports, messages)
 
-
-def iter_topic(bag: Bag, topics: set[str] | None) -> Iterator[BagMessage]:
-    for m in bag.messages:
-        if topics is None or m.topic in topics:
-            yield m

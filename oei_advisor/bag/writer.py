@@ -212,10 +212,3 @@ class BagWriter:
         }
         return yaml.safe_dump({"rosbag2_bagfile_information": info}, sort_keys=False)
 
-
-def fsync_dir(path: Path) -> None:
-    fd = os.open(path, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)

@@ -116,9 +116,6 @@ class Autopilot:
     bank_command_rad: float = 0.0
     vertical_speed_command_mps: float = 0.0
 
-    def reset_lateral(self) -> None:
-        self._i_heading = self._i_bank = self._i_rudder = 0.0
-
     def update(self, s: Sensors, t: Targets, dt: float) -> Commands:
         g = self.gains
         if t.lateral_mode not in LATERAL_MODES:
