@@ -29,11 +29,7 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    try:
-        bag = read_bag(args.bag)
-    except BagError as exc:
-        print(f"oei-bag check: {exc}", file=sys.stderr)
-        return 2
+    bag = read_bag(args.bag)
     for f in bag.files:
         state = "complete" if f.complete and not f.error else f"DAMAGED ({f.error})"
         print(f"{f.path}: {f.chunks} complete chunk(s), {f.messages} message(s) readable, "
@@ -44,11 +40,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_recover(args: argparse.Namespace) -> int:
-    try:
-        bag = read_bag(args.bag)
-    except BagError as exc:
-        print(f"oei-bag recover: {exc}", file=sys.stderr)
-        return 2
+    bag = read_bag(args.bag)
     with BagWriter(args.out) as out:
         for topic, info in bag.channels.items():
             out.add_topic(topic, info.type_name, info.qos)
@@ -62,11 +54,7 @@ def cmd_recover(args: argparse.Namespace) -> int:
 def cmd_replay(args: argparse.Namespace) -> int:
     from oei_advisor.bag.replay import replay
 
-    try:
-        bag = read_bag(args.bag, strict=True)
-    except BagError as exc:
-        print(f"oei-bag replay: {exc}", file=sys.stderr)
-        return 2
+    bag = read_bag(args.bag, strict=True)
     result = replay(bag, variant=args.model)
     if args.out:
         with open(args.out, "w") as f:

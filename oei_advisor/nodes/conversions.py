@@ -67,9 +67,12 @@ def engine_state_from_msg(msg: EngineState) -> EngineStateInput:
                             msg.gross_mass_kg)
 
 
-def air_data_to_msg(air: AirDataInput, frame_id: str = "base_link") -> AirData:
+def air_data_to_msg(air: object, frame_id: str = "base_link",
+                    stamp_s: float | None = None) -> AirData:
+    """AirData from anything with its fields by name (an AirDataInput, the sim's SimState);
+    the stamp is ``stamp_s`` or the source's own ``stamp_s``."""
     msg = AirData()
-    msg.header.stamp = s_to_stamp(air.stamp_s)
+    msg.header.stamp = s_to_stamp(air.stamp_s if stamp_s is None else stamp_s)
     msg.header.frame_id = frame_id
     for name in AirData.get_fields_and_field_types():
         if name != "header":

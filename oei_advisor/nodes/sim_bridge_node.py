@@ -39,7 +39,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
-from oei_advisor.nodes.conversions import s_to_stamp
+from oei_advisor.nodes.conversions import air_data_to_msg, s_to_stamp
 from oei_advisor.sim.flight import SimulatedFlight
 from oei_advisor.sim.jsbsim_model import ENGINE_COUNT, InitialConditions, SimState
 from oei_advisor.sim.scenario import Event, ScenarioClock, ScenarioError, load_scenario
@@ -198,21 +198,7 @@ class SimBridgeNode(Node):
         stamp = s_to_stamp(self.stamp())
         if self.pub_clock is not None:
             self.pub_clock.publish(Clock(clock=stamp))
-        air = AirData()
-        air.header.stamp, air.header.frame_id = stamp, "base_link"
-        air.pressure_altitude_m = s.pressure_altitude_m
-        air.static_pressure_pa = s.static_pressure_pa
-        air.static_temperature_k = s.static_temperature_k
-        air.density_kgpm3 = s.density_kgpm3
-        air.true_airspeed_mps = s.true_airspeed_mps
-        air.calibrated_airspeed_mps = s.calibrated_airspeed_mps
-        air.mach = s.mach
-        air.angle_of_attack_rad = s.angle_of_attack_rad
-        air.sideslip_rad = s.sideslip_rad
-        air.roll_rad = s.roll_rad
-        air.pitch_rad = s.pitch_rad
-        air.heading_rad = s.heading_rad
-        air.vertical_speed_mps = s.vertical_speed_mps
+        air = air_data_to_msg(s, stamp_s=self.stamp())
         if self._fault("nan_mach"):
             air.mach = float("nan")
         if self._fault("stale_air_data"):
