@@ -108,8 +108,9 @@ def test_player_timing_and_clock(tmp_path: Path) -> None:
     h.node.create_subscription(Clock, "/clock", lambda c: clocks.append(stamp_to_s(c.clock)), 10)
     proc = start_process("oei-play", str(bag), "--clock", "--delay", "3.0")
     try:
-        assert h.spin_until(lambda: len(got) >= 300 or proc.poll() is not None, 60.0)
-        h.spin_for(0.5)
+        # the bag is finite: the player ends by itself (no SIGINT racing its shutdown)
+        assert h.spin_until(lambda: proc.poll() is not None, 60.0)
+        h.spin_for(0.2)
     finally:
         code = stop_process(proc)
         h.close()

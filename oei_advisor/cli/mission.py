@@ -76,7 +76,8 @@ def run_mission(scenario: str | Path, bag_dir: str | Path, rtf: float = 10.0,
     recorder_cmd = [_bin("oei-record"), "-o", str(bag_dir), *RECORDED_TOPICS,
                     "--ros-args", *sim_time]
     bridge_cmd = [_bin("oei-sim-bridge"), "--scenario", str(scenario), "--ros-args",
-                  "-p", f"real_time_factor:={rtf}", "-p", "wait_for_subscribers_s:=10.0"]
+                  "-p", f"real_time_factor:={rtf}", "-p", "wait_for_subscribers_s:=10.0",
+                  "-p", "min_subscribers:=2"]       # the advisor and the recorder
     for p in bridge_params or []:
         bridge_cmd += ["-p", p]
     procs = MissionProcesses(_start(advisor_cmd, logs / "advisor.log"),

@@ -75,7 +75,10 @@ PARAMETERS: dict[str, tuple[Any, str, dict]] = {
     "duration_s": (0.0, "stop after this much sim time (0 = never, unless a scenario ends)",
                    _range(0.0, 1e6)),
     "wait_for_subscribers_s": (0.0, "before flying, wait up to this long (wall time) for "
-                               "air_data and engine_state subscribers", _range(0.0, 60.0)),
+                               "min_subscribers on air_data and engine_state",
+                               _range(0.0, 60.0)),
+    "min_subscribers": (1, "how many subscribers each input topic needs before flying "
+                        "(with wait_for_subscribers_s)", {}),
 }
 
 class SimBridgeNode(Node):
@@ -262,10 +265,11 @@ class SimBridgeNode(Node):
 
 def run(node: SimBridgeNode, executor: SingleThreadedExecutor) -> None:
     wait = float(node.get_parameter("wait_for_subscribers_s").value)
+    need = int(node.get_parameter("min_subscribers").value)
     deadline = time.monotonic() + wait
     while wait > 0 and time.monotonic() < deadline and (
-            node.pub_air.get_subscription_count() == 0 or
-            node.pub_eng.get_subscription_count() == 0):
+            node.pub_air.get_subscription_count() < need or
+            node.pub_eng.get_subscription_count() < need):
         executor.spin_once(timeout_sec=0.05)
     wall0 = time.monotonic()
     sim0 = node.flight.time_s
