@@ -132,7 +132,7 @@ def test_objective_change_at_run_time(rig: Rig) -> None:
 BAD = {
     "nan": ({"air_kw": {"mach": float("nan")}}, "Mach is nan"),
     "inf": ({"air_kw": {"alt_ft": float("inf")}}, "pressure altitude is inf"),
-    "negative mass": ({"eng_kw": {"mass": -1.0}}, "not positive"),
+    "negative mass": ({"eng_kw": {"mass": -1.0}}, "below the operating empty mass"),
     "above mtow": ({"eng_kw": {"mass": 80000.0}}, "above MTOW"),
     "fuel above capacity": ({"eng_kw": {"fuel": 30000.0}}, "above the capacity"),
     "mach zero": ({"air_kw": {"mach": 0.0}}, "Mach 0.000"),

@@ -1,5 +1,13 @@
 """The advisor core: latest inputs in, advisories and a status out. Pure and deterministic:
-no ROS, no wall clock (the caller passes ``now_s`` in the inputs' time base)."""
+no ROS, no wall clock (the caller passes ``now_s`` and each input's ``received_s`` in the
+inputs' time base).
+
+Validity: an advisory is VALID only when every rule of :mod:`input_checks` holds for the
+inputs it was computed from; DEGRADED when it was computed but something about it needs saying
+(a shutdown in progress, a control or lift limit in the trim, no fuel above the reserve, the
+present speed below stall); INVALID, with the reason, otherwise, including when the core itself
+fails (an exception is an INVALID advisory, never silence).
+"""
 
 from __future__ import annotations
 
@@ -8,13 +16,26 @@ import math
 from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 
-from oei_advisor.advisor.engine_health import EngineAssessment, assess_engines
-from oei_advisor.advisor.input_checks import check_air_data, check_engine_state
+from oei_advisor.advisor.engine_health import (
+    EngineAssessment,
+    EngineMemory,
+    assess_engines,
+    remember,
+)
+from oei_advisor.advisor.input_checks import (
+    DEFAULT_FUTURE_TOLERANCE_S,
+    check_age,
+    check_air_data,
+    check_airspeed,
+    check_engine_state,
+    check_stamp,
+)
 from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput
-from oei_advisor.advisor.perf_factor import PerfFactorEstimator
-from oei_advisor.aircraft.loader import Aircraft, load_aircraft
+from oei_advisor.advisor.perf_factor import FuelSample, PerfFactorEstimator
+from oei_advisor.aircraft.loader import Aircraft, load_aircraft, usable_fuel_kg
 from oei_advisor.perf.atmosphere import cas_from_mach, isa
 from oei_advisor.perf.cruise import Objective, Optimum, Schedule
+from oei_advisor.perf.envelope import stall_tas_mps
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.point import PointAnalysis, TrimState, analyse_point, trim_state
 from oei_advisor.perf.turning import TurnRecommendation, TurnSide
@@ -31,10 +52,6 @@ class Status:
     validity: Validity
     reason: str
 
-    @staticmethod
-    def ok(note: str = "") -> Status:
-        return Status(Validity.VALID, note)
-
 
 @dataclass(frozen=True)
 class AdvisorConfig:
@@ -42,7 +59,8 @@ class AdvisorConfig:
     schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED
     staleness_timeout_s: float = 1.0
     bank_toward_live_engine_rad: float = 0.0      # 0: zero-sideslip trim advice
-    reserve_fuel_fraction: float = 0.10           # of tank capacity, kept unburnt
+    reserve_fuel_fraction: float | None = None    # of tank capacity; None: the aircraft file's
+    future_stamp_tolerance_s: float = DEFAULT_FUTURE_TOLERANCE_S
     turn_bank_rad: float = math.radians(20.0)
     perf_factor_mode: str = "estimate"
     perf_factor_value: float = 1.0
@@ -71,7 +89,8 @@ class SpeedAdvice:
     stall_tas_mps: float = float("nan")
     vmca_tas_mps: float = float("nan")
     min_level_tas_mps: float = float("nan")
-    max_level_tas_mps: float = float("nan")
+    max_level_tas_mps: float = float("nan")       # the lower of thrust = drag and Vmo/Mmo
+    max_operating_tas_mps: float = float("nan")   # Vmo/Mmo at the present altitude
     ceiling_m: float = float("nan")
     altitude_holdable: bool = False
     driftdown_altitude_m: float = float("nan")
@@ -117,8 +136,10 @@ class Advisories:
 
 @dataclass
 class _InputSlot:
-    latest: object | None = None
-    backwards: str = ""
+    latest: AirDataInput | EngineStateInput | None = None
+    received_s: float | None = None
+    stamp_problem: str = ""
+    last_good_stamp_s: float | None = None
 
 
 @dataclass
@@ -135,6 +156,8 @@ class Advisor:
         self.model = PerformanceModel(self.aircraft, self.variant)
         self._air = _InputSlot()
         self._engines = _InputSlot()
+        self._assessment: EngineAssessment | None = None
+        self._engine_memory: dict[int, EngineMemory] = {}
         self._cache: OrderedDict[tuple, tuple[PointAnalysis, PointAnalysis | None]] = \
             OrderedDict()
         self.perf = PerfFactorEstimator(self.config.perf_factor_mode,
@@ -146,125 +169,180 @@ class Advisor:
     def reconfigure(self, **changes: object) -> None:
         """Change settings at run time; they apply from the next advisory."""
         self.config = replace(self.config, **changes)
-        self.perf.mode = self.config.perf_factor_mode
-        self.perf.fixed_value = self.config.perf_factor_value
-        self.perf.tau_s = self.config.perf_factor_tau_s
+        self.perf.configure(self.config.perf_factor_mode, self.config.perf_factor_value,
+                            self.config.perf_factor_tau_s)
+
+    @property
+    def reserve_fraction(self) -> float:
+        f = self.config.reserve_fuel_fraction
+        return self.aircraft.mass.reserve_fuel_fraction if f is None else f
 
     # -- inputs ----------------------------------------------------------------------------
-    @staticmethod
-    def _accept(slot: _InputSlot, sample: AirDataInput | EngineStateInput, name: str) -> None:
-        previous = slot.latest
-        slot.backwards = ""
-        if previous is not None and math.isfinite(sample.stamp_s) and \
-                sample.stamp_s < previous.stamp_s:       # type: ignore[attr-defined]
-            jump = previous.stamp_s - sample.stamp_s      # type: ignore[attr-defined]
-            slot.backwards = f"{name} stamp went backwards by {jump:.3f} s (time reset?)"
-        slot.latest = sample
+    def _accept(self, slot: _InputSlot, sample: AirDataInput | EngineStateInput, topic: str,
+                received_s: float | None) -> bool:
+        """Store the sample with its stamp verdict; True when the stamp is good (S1-S4)."""
+        tol = self.config.future_stamp_tolerance_s
+        problem = check_stamp(topic, sample.stamp_s, received_s, slot.last_good_stamp_s, tol)
+        if not problem and received_s is not None:
+            problem = check_age(topic, sample.stamp_s, received_s, received_s,
+                                self.config.staleness_timeout_s, tol)
+        slot.latest, slot.received_s, slot.stamp_problem = sample, received_s, problem
+        if not problem:
+            slot.last_good_stamp_s = sample.stamp_s
+        return not problem
 
-    def update_air_data(self, air: AirDataInput) -> None:
-        self._accept(self._air, air, "air_data")
+    def update_air_data(self, air: AirDataInput, received_s: float | None = None) -> None:
+        """Store an air_data sample; ``received_s``: the caller's clock when it arrived (None:
+        unknown, e.g. offline, then only the stamp is judged)."""
+        self._accept(self._air, air, "air_data", received_s)
 
-    def update_engine_state(self, state: EngineStateInput) -> bool:
+    def update_engine_state(self, state: EngineStateInput, received_s: float | None = None
+                            ) -> bool:
         """Store an engine_state sample; returns True when the engine configuration changed
         (the node then publishes at once)."""
-        self._accept(self._engines, state, "engine_state")
-        assessment = assess_engines(state, self.aircraft.propulsion.engine_count)
+        stamp_ok = self._accept(self._engines, state, "engine_state", received_s)
+        assessment = assess_engines(state, self.aircraft.propulsion.engine_count,
+                                    self._engine_memory)
+        self._assessment = assessment
+        checks_ok = not check_engine_state(state, self.aircraft)
+        if stamp_ok and checks_ok:
+            self._engine_memory = remember(state, self._engine_memory)
         changed = assessment.engine_out != self.last_engine_out
         self.last_engine_out = assessment.engine_out
-        self._update_perf_factor(state, assessment)
+        if stamp_ok and checks_ok:
+            self._update_perf_factor(state, assessment)
         return changed
 
     def _update_perf_factor(self, state: EngineStateInput, assessment: EngineAssessment) -> None:
+        """Feed the perf factor, from inputs that pass every rule only."""
         air = self._air.latest
-        if not isinstance(air, AirDataInput) or assessment.engine_out is None:
-            return
-        if check_air_data(air) or check_engine_state(state, self.aircraft):
+        if not isinstance(air, AirDataInput) or self._air.stamp_problem or \
+                assessment.engine_out is None or assessment.problems or assessment.transients:
             return
         if abs(state.stamp_s - air.stamp_s) > self.config.staleness_timeout_s:
             return
-        if not self.perf.wants(air.stamp_s):
+        if not self.perf.wants(air.stamp_s) or check_air_data(air):
+            return
+        atm = isa(air.pressure_altitude_m)
+        tas = air.mach * float(atm.speed_of_sound_mps)
+        if check_airspeed(tas, float(stall_tas_mps(self.model, air.pressure_altitude_m,
+                                                   state.gross_mass_kg))):
             return
         lf = self.model.level_flight(air.mach, air.pressure_altitude_m, state.gross_mass_kg,
-                                     assessment.engine_out)
+                                     assessment.engine_out, atm=atm)
         # the air-data stamp times the sample: an engine_state that arrives with no newer
         # air_data brings no new (Mach, altitude) information and must not count as steady
-        self.perf.update(air.stamp_s, state.total_fuel_flow_kgps, float(lf.fuel_flow_kgps),
-                         mach=air.mach, vertical_speed_mps=air.vertical_speed_mps,
-                         roll_rad=air.roll_rad)
+        self.perf.update(FuelSample(
+            air.stamp_s, state.total_fuel_flow_kgps, float(lf.fuel_flow_kgps), tas,
+            air.vertical_speed_mps, air.roll_rad, state.gross_mass_kg, float(lf.drag_n)))
 
     # -- advisories ------------------------------------------------------------------------
-    def compute(self, now_s: float) -> Advisories:
-        self._now_s = now_s
+    def compute(self, now_s: float, clock_problem: str = "",
+                perf_factor_override: float | None = None) -> Advisories:
+        """The advisories from the latest inputs at ``now_s``. ``clock_problem``: the caller's
+        clock cannot be trusted (why, in words): INVALID. ``perf_factor_override``: use this
+        factor instead of the estimator's (offline replay of what a node used)."""
+        try:
+            return self._compute(now_s, clock_problem, perf_factor_override)
+        except Exception as exc:      # the safety boundary: a failure must be loud
+            stamp = now_s if math.isfinite(now_s) else 0.0
+            reason = f"advisor core failed: {type(exc).__name__}: {exc}"
+            return self._invalid(now_s, stamp, reason, (), (), None)
+
+    def _stamp(self, now_s: float) -> float:
+        samples = (self._air.latest, self._engines.latest)
+        return max((x.stamp_s for x in samples if x is not None and math.isfinite(x.stamp_s)),
+                   default=now_s)
+
+    def _problems(self, now_s: float) -> list[str]:
+        """Every validity rule that the latest inputs break at ``now_s``."""
         air, eng = self._air.latest, self._engines.latest
-        stamp = max((x.stamp_s for x in (air, eng) if x is not None
-                     and math.isfinite(x.stamp_s)), default=now_s)
         problems: list[str] = []
         if air is None:
             problems.append("waiting for air_data")
         if eng is None:
             problems.append("waiting for engine_state")
-        for slot in (self._air, self._engines):
-            if slot.backwards:
-                problems.append(slot.backwards)
-        timeout = self.config.staleness_timeout_s
-        for name, sample in (("air_data", air), ("engine_state", eng)):
-            if sample is not None and math.isfinite(sample.stamp_s) and \
-                    now_s - sample.stamp_s > timeout:
-                problems.append(f"{name} is stale: {now_s - sample.stamp_s:.2f} s old "
-                                f"(timeout {timeout:.2f} s)")
+        timeout, tol = self.config.staleness_timeout_s, self.config.future_stamp_tolerance_s
+        for name, slot in (("air_data", self._air), ("engine_state", self._engines)):
+            if slot.latest is None:
+                continue
+            if slot.stamp_problem:
+                problems.append(slot.stamp_problem)
+            else:
+                age = check_age(name, slot.latest.stamp_s, slot.received_s, now_s, timeout, tol)
+                if age:
+                    problems.append(age)
         if isinstance(air, AirDataInput):
             problems += check_air_data(air)
         if isinstance(eng, EngineStateInput):
             problems += check_engine_state(eng, self.aircraft)
-        assessment = assess_engines(eng, self.aircraft.propulsion.engine_count) if \
-            isinstance(eng, EngineStateInput) else None
-        if assessment is not None:
-            problems += list(assessment.problems)
+            if self._assessment is not None:
+                problems += list(self._assessment.problems)
+        if not problems and isinstance(air, AirDataInput) and isinstance(eng, EngineStateInput):
+            tas = air.mach * float(isa(air.pressure_altitude_m).speed_of_sound_mps)
+            stall = float(stall_tas_mps(self.model, air.pressure_altitude_m, eng.gross_mass_kg))
+            problems += check_airspeed(tas, stall)
+        return problems
+
+    def _compute(self, now_s: float, clock_problem: str,
+                 perf_factor_override: float | None) -> Advisories:
+        stamp = self._stamp(now_s)
+        problems = ([clock_problem] if clock_problem else []) + self._problems(now_s)
+        eng = self._engines.latest
+        assessment = self._assessment if isinstance(eng, EngineStateInput) else None
         operative = assessment.operative if assessment else ()
-        diagnostics = self._input_diagnostics(problems, assessment)
+        pf = self.perf.factor if perf_factor_override is None else perf_factor_override
+        diagnostics = self._input_diagnostics(problems, assessment, pf)
         if problems:
-            return self._invalid(stamp, "; ".join(problems), operative, diagnostics, None)
+            return self._invalid(now_s, stamp, "; ".join(problems), operative, diagnostics, None,
+                                 pf)
+        air = self._air.latest
         assert isinstance(air, AirDataInput) and isinstance(eng, EngineStateInput)
+        assert assessment is not None
         if assessment.all_out:
             glide = self._best_glide_tas(air, eng)
             reason = (f"both engines out: no powered advisory; best glide {glide:.0f} m/s TAS "
                       f"(clean, both windmilling)")
-            adv = self._invalid(stamp, reason, operative, diagnostics, None)
+            adv = self._invalid(now_s, stamp, reason, operative, diagnostics, None, pf)
             return replace(adv, speed=replace(adv.speed, best_glide_tas_mps=glide))
-        return self._advise(stamp, air, eng, assessment, diagnostics)
+        return self._advise(now_s, stamp, air, eng, assessment, diagnostics, pf)
 
-    def _input_diagnostics(self, problems: list[str],
-                           assessment: EngineAssessment | None) -> tuple[DiagnosticEntry, ...]:
+    def _input_diagnostics(self, problems: list[str], assessment: EngineAssessment | None,
+                           pf: float) -> tuple[DiagnosticEntry, ...]:
         inputs = DiagnosticEntry("oei_advisor: inputs", 2 if problems else 0,
                                  "; ".join(problems) if problems else "inputs valid")
         if assessment is None:
             engines = DiagnosticEntry("oei_advisor: engines", 1, "no engine_state yet")
         elif assessment.problems:
             engines = DiagnosticEntry("oei_advisor: engines", 2, "; ".join(assessment.problems))
+        elif assessment.transients:
+            engines = DiagnosticEntry("oei_advisor: engines", 1,
+                                      "; ".join(assessment.transients))
         else:
             label = "both engines out" if assessment.all_out else \
                 f"engine out: {assessment.engine_out.value}"
             engines = DiagnosticEntry("oei_advisor: engines", 2 if assessment.all_out else 0,
                                       label)
         perf = DiagnosticEntry("oei_advisor: perf factor", 0,
-                               f"{self.perf.factor:.3f} ({self.perf.mode})",
-                               (("perf_factor", f"{self.perf.factor:.4f}"),
-                                ("samples", str(self.perf.samples))))
+                               f"{pf:.3f} ({self.perf.mode})",
+                               (("perf_factor", f"{pf:.4f}"),
+                                ("samples", str(self.perf.samples)),
+                                ("rejected", str(self.perf.rejected))))
         return inputs, engines, perf
 
-    def _invalid(self, stamp: float, reason: str, operative: tuple[bool, ...],
-                 diagnostics: tuple[DiagnosticEntry, ...], engine_out: EngineOut | None
-                 ) -> Advisories:
+    def _invalid(self, now_s: float, stamp: float, reason: str, operative: tuple[bool, ...],
+                 diagnostics: tuple[DiagnosticEntry, ...], engine_out: EngineOut | None,
+                 pf: float | None = None) -> Advisories:
         status = Status(Validity.INVALID, reason)
         diagnostics = (*diagnostics, DiagnosticEntry("oei_advisor: advisory", 2, reason))
+        pf = self.perf.factor if pf is None else pf
         return Advisories(
-            self._now_s, SpeedAdvice(stamp, status, self.config.objective, self.config.schedule,
-                        tuple(operative), self.perf.factor),
+            now_s, SpeedAdvice(stamp, status, self.config.objective, self.config.schedule,
+                               tuple(operative), pf),
             TrimAdvice(stamp, status), TurnAdvice(stamp, status), diagnostics, engine_out)
 
     def _usable_fuel(self, eng: EngineStateInput) -> float:
-        reserve = self.config.reserve_fuel_fraction * self.aircraft.mass.fuel_capacity_kg
-        return max(eng.fuel_mass_kg - reserve, 0.0)
+        return usable_fuel_kg(self.aircraft.mass, eng.fuel_mass_kg, self.reserve_fraction)
 
     def _analysis(self, air: AirDataInput, eng: EngineStateInput,
                   engine_out: EngineOut) -> tuple[PointAnalysis, PointAnalysis | None]:
@@ -294,15 +372,14 @@ class Advisor:
             self._cache.popitem(last=False)
         return point, shutdown
 
-    def _trim_at(self, mach: float, air: AirDataInput, eng: EngineStateInput,
+    def _trim_at(self, mach: float, altitude_m: float, eng: EngineStateInput,
                  engine_out: EngineOut) -> TrimState | None:
         if not math.isfinite(mach):
             return None
         bank = self.config.bank_toward_live_engine_rad
         kw: dict = {"zero_sideslip": True} if bank <= 0 or engine_out is EngineOut.NONE else \
             {"bank_rad": engine_out.live_side_sign * bank}
-        lf = self.model.level_flight(mach, air.pressure_altitude_m, eng.gross_mass_kg,
-                                     engine_out, **kw)
+        lf = self.model.level_flight(mach, altitude_m, eng.gross_mass_kg, engine_out, **kw)
         return trim_state(self.model, lf)
 
     def _best_glide_tas(self, air: AirDataInput, eng: EngineStateInput) -> float:
@@ -313,40 +390,76 @@ class Advisor:
         w = eng.gross_mass_kg * 9.80665
         return math.sqrt(2 * w / (float(atm.density_kgpm3) * self.model.wing_area_m2 * cl))
 
-    def _advise(self, stamp: float, air: AirDataInput, eng: EngineStateInput,
-                assessment: EngineAssessment,
-                diagnostics: tuple[DiagnosticEntry, ...]) -> Advisories:
-        engine_out = assessment.engine_out
-        assert engine_out is not None
-        point, shutdown = self._analysis(air, eng, engine_out)
+    def _target(self, point: PointAnalysis, assessment: EngineAssessment, notes: list[str]
+                ) -> tuple[float, float, Validity]:
+        """The advised Mach, the altitude it applies at, and the validity so far."""
         cfg = self.config
-        a = point.envelope.speed_of_sound_mps
-        notes: list[str] = list(assessment.notes)
-        validity = Validity.VALID
         chosen = point.best_range if cfg.objective is Objective.RANGE else point.best_endurance
-        if point.drift_down.holdable and chosen.feasible:
-            target_mach = chosen.mach
-        elif not point.drift_down.holdable:
-            target_mach = point.drift_down.target_mach
+        dd = point.drift_down
+        if dd.holdable and chosen.feasible:
+            return chosen.mach, point.altitude_m, Validity.VALID
+        if not dd.holdable:
             notes.append(f"altitude cannot be held on {assessment.operative.count(True)} "
-                         f"engine(s): drift down to {point.drift_down.target_altitude_m:.0f} m "
-                         f"at M{target_mach:.3f}")
-        else:
-            target_mach = float("nan")
-            validity = Validity.DEGRADED
-            notes.append("no sustainable speed at this altitude and mass")
-        if self._usable_fuel(eng) <= 0:
-            validity = Validity.DEGRADED
-            notes.append("no usable fuel above the reserve")
-        env = point.envelope
+                         f"engine(s): drift down to {dd.target_altitude_m:.0f} m at "
+                         f"M{dd.target_mach:.3f} ({dd.target_tas_mps:.0f} m/s TAS there)")
+            return dd.target_mach, dd.target_altitude_m, Validity.VALID
+        notes.append("no sustainable speed at this altitude and mass")
+        return float("nan"), point.altitude_m, Validity.DEGRADED
+
+    def _present_speed_notes(self, air: AirDataInput, env) -> tuple[list[str], Validity]:
+        a = env.speed_of_sound_mps
         v = air.mach * a
+        notes: list[str] = []
+        validity = Validity.VALID
         if math.isfinite(env.vmca_mach) and air.mach < env.vmca_mach:
             notes.append(f"present speed {v:.0f} m/s is below Vmca {env.vmca_mach * a:.0f} m/s")
         if air.mach < env.stall_mach:
-            notes.append(f"present speed {v:.0f} m/s is below the clean stall speed")
-        p_pa = float(isa(air.pressure_altitude_m).pressure_pa)
+            notes.append(f"present speed {v:.0f} m/s is below the clean stall speed "
+                         f"{env.stall_mach * a:.0f} m/s")
+            validity = Validity.DEGRADED
+        if air.mach > env.max_operating_mach:
+            notes.append(f"present speed M{air.mach:.3f} is above Vmo/Mmo "
+                         f"(M{env.max_operating_mach:.3f} here)")
+        return notes, validity
 
-        pf = self.perf.factor
+    def _advise(self, now_s: float, stamp: float, air: AirDataInput, eng: EngineStateInput,
+                assessment: EngineAssessment, diagnostics: tuple[DiagnosticEntry, ...],
+                pf: float) -> Advisories:
+        engine_out = assessment.engine_out
+        assert engine_out is not None
+        point, shutdown = self._analysis(air, eng, engine_out)
+        notes: list[str] = list(assessment.transients) + list(assessment.notes)
+        target_mach, target_alt, validity = self._target(point, assessment, notes)
+        if assessment.transients:
+            validity = Validity.DEGRADED
+        if self._usable_fuel(eng) <= 0:
+            validity = Validity.DEGRADED
+            notes.append("no usable fuel above the reserve")
+        speed_notes, speed_validity = self._present_speed_notes(air, point.envelope)
+        notes += speed_notes
+        validity = max(validity, speed_validity)
+        status = Status(validity, "; ".join(notes))
+        speed = self._speed_advice(stamp, status, point, shutdown, assessment, target_mach,
+                                   target_alt, pf)
+        trim = self._trim_advice(stamp, air, eng, engine_out, target_mach, target_alt)
+        rec = point.turn
+        turn_status = Status(Validity.VALID, rec.reason) if rec.preferred is not TurnSide.NONE \
+            else Status(Validity.DEGRADED, rec.reason)
+        turn = TurnAdvice(stamp, turn_status, rec)
+        result = DiagnosticEntry("oei_advisor: advisory", int(validity),
+                                 status.reason or "advisories valid",
+                                 (("target_mach", f"{target_mach:.4f}"),
+                                  ("ceiling_m", f"{point.ceiling_m:.0f}")))
+        return Advisories(now_s, speed, trim, turn, (*diagnostics, result), engine_out)
+
+    def _speed_advice(self, stamp: float, status: Status, point: PointAnalysis,
+                      shutdown: PointAnalysis | None, assessment: EngineAssessment,
+                      target_mach: float, target_alt: float, pf: float) -> SpeedAdvice:
+        cfg = self.config
+        env = point.envelope
+        a = env.speed_of_sound_mps
+        target_atm = isa(target_alt)
+        a_target = float(target_atm.speed_of_sound_mps)
 
         def advice(o: Optimum) -> Optimum:
             """The cached factor-1 optimum with the perf factor applied."""
@@ -359,37 +472,33 @@ class Advisor:
         gain, oei_end, oei_hold = float("nan"), float("nan"), False
         if shutdown is not None:
             oei_hold = shutdown.drift_down.holdable and shutdown.best_endurance.feasible
-            if oei_hold:
+            if oei_hold and point.best_endurance.endurance_s > 0:
                 oei_end = shutdown.best_endurance.endurance_s / pf
                 gain = shutdown.best_endurance.endurance_s / point.best_endurance.endurance_s - 1.0
-        status = Status(validity, "; ".join(notes))
-        speed = SpeedAdvice(
-            stamp, status, cfg.objective, cfg.schedule, assessment.operative, self.perf.factor,
-            target_mach=target_mach, target_tas_mps=target_mach * a,
-            target_cas_mps=float(cas_from_mach(target_mach, p_pa)) if math.isfinite(target_mach)
-            else float("nan"),
+        return SpeedAdvice(
+            stamp, status, cfg.objective, cfg.schedule, assessment.operative, pf,
+            target_mach=target_mach, target_tas_mps=target_mach * a_target,
+            target_cas_mps=float(cas_from_mach(target_mach, target_atm.pressure_pa))
+            if math.isfinite(target_mach) else float("nan"),
             best_range=advice(point.best_range), best_endurance=advice(point.best_endurance),
             stall_tas_mps=env.stall_mach * a, vmca_tas_mps=env.vmca_mach * a,
-            min_level_tas_mps=env.min_level_mach * a, max_level_tas_mps=env.max_level_mach * a,
+            min_level_tas_mps=env.min_level_mach * a, max_level_tas_mps=env.max_speed_mach * a,
+            max_operating_tas_mps=env.max_operating_mach * a,
             ceiling_m=point.ceiling_m, altitude_holdable=point.drift_down.holdable,
             driftdown_altitude_m=point.drift_down.target_altitude_m,
-            driftdown_tas_mps=point.drift_down.target_mach * a,
+            driftdown_tas_mps=point.drift_down.target_tas_mps,
             one_engine_out_best_endurance_s=oei_end, shutdown_endurance_gain_fraction=gain,
             shutdown_altitude_holdable=oei_hold,
         )
-        present = self._trim_at(air.mach, air, eng, engine_out)
-        advised = self._trim_at(target_mach, air, eng, engine_out)
-        limits = [t.limiting_surface for t in (present, advised) if t and t.limiting_surface]
-        trim_status = Status(Validity.VALID, "") if not limits else Status(
-            Validity.DEGRADED, "control limit exceeded: " + ", ".join(sorted(set(limits))))
-        trim = TrimAdvice(stamp, trim_status, present, advised)
-        rec = point.turn
-        turn_status = Status(Validity.VALID, rec.reason) if rec.preferred is not TurnSide.NONE \
-            else Status(Validity.DEGRADED, rec.reason)
-        turn = TurnAdvice(stamp, turn_status, rec)
-        result = DiagnosticEntry("oei_advisor: advisory", int(validity),
-                                 status.reason or "advisories valid",
-                                 (("target_mach", f"{target_mach:.4f}"),
-                                  ("ceiling_m", f"{point.ceiling_m:.0f}")))
-        return Advisories(self._now_s, speed, trim, turn, (*diagnostics, result), engine_out)
 
+    def _trim_advice(self, stamp: float, air: AirDataInput, eng: EngineStateInput,
+                     engine_out: EngineOut, target_mach: float, target_alt: float) -> TrimAdvice:
+        """Trim now, and at the advised speed where it is to be flown (the level-off altitude
+        in a drift-down)."""
+        present = self._trim_at(air.mach, air.pressure_altitude_m, eng, engine_out)
+        advised = self._trim_at(target_mach, target_alt, eng, engine_out)
+        limits = [t.limiting_surface for t in (present, advised) if t and t.limiting_surface]
+        status = Status(Validity.VALID, "") if not limits else Status(
+            Validity.DEGRADED, "beyond a hard limit in the trim: " +
+            ", ".join(sorted(set(limits))))
+        return TrimAdvice(stamp, status, present, advised)

@@ -4,12 +4,19 @@ A running engine must show fuel flow and N1 above idle-ish thresholds; a stopped
 show no fuel flow (its N1 may stay high for ~15 s while the fan spools down, then windmills).
 Any other combination is a disagreement, reported and never guessed away: the advisor then
 refuses to pick a configuration and says which engine and which signals disagree.
+
+One exception is the shutdown itself. The FADEC drops the running flag at once, while the fuel
+flow it reports lags the valve by a sample or two (JSBSim's 737 shows 0.505 kg/s on the first
+stopped sample). A stopped engine whose fuel flow has not risen since its last sample, within
+``FUEL_DECAY_WINDOW_S`` of the flag dropping, is "out, fuel flow decaying": a consistent
+configuration, flagged as a transient so that its advice is DEGRADED and its fuel flow does not
+reach the perf factor.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from oei_advisor.advisor.inputs import SIDE_LEFT, SIDE_RIGHT, EngineStateInput
 from oei_advisor.perf.model import EngineOut
@@ -18,6 +25,31 @@ from oei_advisor.perf.model import EngineOut
 # turns at roughly 5-20 % N1 in cruise. Flight idle fuel flow is ≈ 0.1 kg/s.
 N1_RUNNING_MIN = 0.30
 FUEL_FLOW_RUNNING_MIN_KGPS = 0.03
+FUEL_DECAY_WINDOW_S = 2.0
+
+
+@dataclass(frozen=True)
+class EngineMemory:
+    """What the previous good sample said about one engine."""
+
+    running: bool
+    fuel_flow_kgps: float
+    stopped_at_s: float          # stamp of the first sample with the flag down (NaN: running)
+
+
+def remember(state: EngineStateInput, memory: dict[int, EngineMemory]) -> dict[int, EngineMemory]:
+    """The memory after ``state`` (call for samples whose stamp was good)."""
+    out: dict[int, EngineMemory] = {}
+    for e in state.engines:
+        prev = memory.get(e.index)
+        if e.running:
+            stopped = float("nan")
+        elif prev is not None and not prev.running:
+            stopped = prev.stopped_at_s
+        else:
+            stopped = state.stamp_s
+        out[e.index] = EngineMemory(e.running, e.fuel_flow_kgps, stopped)
+    return out
 
 
 @dataclass(frozen=True)
@@ -27,19 +59,31 @@ class EngineAssessment:
     all_out: bool
     problems: tuple[str, ...]          # contradictions, in words
     notes: tuple[str, ...] = ()        # consistent but worth saying (a fan spooling down)
-
-    @property
-    def consistent(self) -> bool:
-        return not self.problems
+    transients: tuple[str, ...] = field(default=())   # a shutdown in progress (DEGRADED)
 
 
 def _name(index: int, side: int) -> str:
     return f"engine {index} ({'left' if side == SIDE_LEFT else 'right'})"
 
 
-def assess_engines(state: EngineStateInput, engine_count: int = 2) -> EngineAssessment:
+def _decaying(e, stamp_s: float, memory: dict[int, EngineMemory]) -> bool:
+    """A stopped engine's fuel flow that is still running down after the shutdown."""
+    prev = memory.get(e.index)
+    if prev is None:
+        return False
+    stopped_at = stamp_s if prev.running else prev.stopped_at_s
+    return (math.isfinite(stopped_at) and 0.0 <= stamp_s - stopped_at <= FUEL_DECAY_WINDOW_S
+            and e.fuel_flow_kgps <= prev.fuel_flow_kgps)
+
+
+def assess_engines(state: EngineStateInput, engine_count: int = 2,
+                   memory: dict[int, EngineMemory] | None = None) -> EngineAssessment:
+    """Which engine is out, from one sample and (for the shutdown transient) the memory of
+    the previous good one."""
+    memory = memory or {}
     problems: list[str] = []
     notes: list[str] = []
+    transients: list[str] = []
     if len(state.engines) != engine_count:
         return EngineAssessment(None, (), False, (
             f"engine_state lists {len(state.engines)} engines, the aircraft has {engine_count}",))
@@ -67,6 +111,10 @@ def assess_engines(state: EngineStateInput, engine_count: int = 2) -> EngineAsse
             if n1_high:
                 notes.append(f"{name} shut down, N1 {100 * e.n1_fraction:.0f} % spooling down")
             continue
+        if not e.running and _decaying(e, state.stamp_s, memory):
+            transients.append(f"{name} shut down, fuel flow {e.fuel_flow_kgps:.3f} kg/s "
+                              f"decaying")
+            continue
         problems.append(
             f"{name}: running flag says {'running' if e.running else 'not running'} but N1 is "
             f"{100 * e.n1_fraction:.0f} % and fuel flow {e.fuel_flow_kgps:.3f} kg/s")
@@ -80,5 +128,6 @@ def assess_engines(state: EngineStateInput, engine_count: int = 2) -> EngineAsse
     elif by_side[SIDE_RIGHT]:
         out = EngineOut.LEFT
     else:
-        return EngineAssessment(None, tuple(operative), True, (), tuple(notes))
-    return EngineAssessment(out, tuple(operative), False, (), tuple(notes))
+        return EngineAssessment(None, tuple(operative), True, (), tuple(notes),
+                                tuple(transients))
+    return EngineAssessment(out, tuple(operative), False, (), tuple(notes), tuple(transients))

@@ -1,16 +1,86 @@
-"""Input validity: every reason an input must not be used, in words."""
+"""Input validity: every reason an input must not be used, in words.
+
+The rules (each returns a sentence naming the input, the value and the bound):
+
+Stamps (:func:`check_stamp`, per topic)
+  S1  finite and not negative;
+  S2  not ahead of the advisor's clock by more than ``future_tolerance_s`` (when received and
+      when used): a future stamp would never go stale;
+  S3  not before the last good stamp of the same topic (monotonic; an equal stamp is a repeat);
+  S4  not older than the staleness timeout, by its stamp or by when it was received (a zero or
+      far-past stamp is stale by decades).
+Air data (:func:`check_air_data`)
+  A1  pressure altitude and Mach finite, within the model's range;
+  A2  roll within ±90° and vertical speed within ±100 m/s (20,000 ft/min): beyond them the
+      aircraft is not in level flight, or the sensor has failed;
+  A3  true airspeed (Mach × a) at least half the 1-g clean stall speed at the present mass: below
+      that it is not flying (:func:`check_airspeed`, needs the mass).
+Engine state (:func:`check_engine_state`)
+  E1  gross and fuel mass finite; gross mass between the operating empty mass and MTOW; fuel
+      between 0 and the tank capacity; gross less fuel not below the empty mass;
+  E2  as many engines as the aircraft has; indices unique and in range; each index on the side
+      the aircraft file gives it;
+  E3  N1, fuel flow and (when given) thrust finite and within the aircraft file's bounds.
+The running flags are cross-checked against N1 and fuel flow in ``engine_out``.
+
+Fields the advisor does not use (and so does not check): AirData static pressure, static
+temperature, density, true and calibrated airspeed, angle of attack, sideslip, pitch and heading
+(the ISA at the pressure altitude and the Mach give what it needs); EngineStatus ``windmilling``.
+"""
 
 from __future__ import annotations
 
 import math
 
-from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput
+from oei_advisor.advisor.inputs import SIDE_LEFT, AirDataInput, EngineStateInput
 from oei_advisor.aircraft.loader import Aircraft
 
 # The model's altitude range: ISA is coded to 20 km, the thrust table ends at 45 kft; the
 # engine charts and drag polar are for flight, so below -300 m is not an air-data value.
 ALTITUDE_RANGE_M = (-300.0, 13_700.0)
 MACH_RANGE = (0.0, 0.95)
+MAX_ROLL_RAD = math.pi / 2
+MAX_VERTICAL_SPEED_MPS = 100.0
+MIN_AIRSPEED_OVER_STALL = 0.5
+# gross less fuel may sit this far below the operating empty mass (fuel gauging and mass
+# estimation errors, a lighter-than-typical cabin fit) before it is called impossible
+EMPTY_MASS_TOLERANCE_FRACTION = 0.05
+DEFAULT_FUTURE_TOLERANCE_S = 0.5
+
+
+def check_stamp(topic: str, stamp_s: float, reference_s: float | None,
+                last_good_stamp_s: float | None,
+                future_tolerance_s: float = DEFAULT_FUTURE_TOLERANCE_S) -> str:
+    """Rules S1-S3 for one sample, ``reference_s`` being the advisor's clock when it arrived
+    (None: unknown, as in an offline replay). Returns the problem in words, or ""."""
+    if not math.isfinite(stamp_s) or stamp_s < 0:
+        return f"{topic}: stamp is {stamp_s} (not a time)"
+    if reference_s is not None and math.isfinite(reference_s) and \
+            stamp_s - reference_s > future_tolerance_s:
+        return (f"{topic}: stamped {stamp_s - reference_s:.3g} s ahead of the advisor's clock "
+                f"(tolerance {future_tolerance_s:g} s): a bad clock or a bad publisher")
+    if last_good_stamp_s is not None and stamp_s < last_good_stamp_s:
+        return (f"{topic} stamp went backwards by {last_good_stamp_s - stamp_s:.3f} s "
+                f"(time reset?)")
+    return ""
+
+
+def check_age(topic: str, stamp_s: float, received_s: float | None, now_s: float,
+              timeout_s: float, future_tolerance_s: float = DEFAULT_FUTURE_TOLERANCE_S
+              ) -> str:
+    """Rules S2 (at use) and S4: the sample is neither ahead of ``now_s`` nor stale."""
+    if not math.isfinite(stamp_s):
+        return ""                                     # reported by check_stamp
+    if stamp_s - now_s > future_tolerance_s:
+        return (f"{topic}: stamped {stamp_s - now_s:.3g} s ahead of the advisor's clock "
+                f"(tolerance {future_tolerance_s:g} s)")
+    age = now_s - stamp_s
+    if received_s is not None and math.isfinite(received_s):
+        age = max(age, now_s - received_s)
+    if age > timeout_s:
+        shown = f"{age:.2f}" if age < 1e4 else f"{age:.3g}"
+        return f"{topic} is stale: {shown} s old (timeout {timeout_s:.2f} s)"
+    return ""
 
 
 def _bad_numbers(values: dict[str, float]) -> list[str]:
@@ -18,40 +88,112 @@ def _bad_numbers(values: dict[str, float]) -> list[str]:
 
 
 def check_air_data(air: AirDataInput) -> list[str]:
+    """Rules A1 and A2."""
     problems = _bad_numbers({"pressure altitude": air.pressure_altitude_m, "Mach": air.mach,
-                             "stamp": air.stamp_s})
+                             "roll_rad": air.roll_rad,
+                             "vertical_speed_mps": air.vertical_speed_mps})
     if problems:
         return [f"air_data: {p}" for p in problems]
     lo, hi = ALTITUDE_RANGE_M
     if not lo <= air.pressure_altitude_m <= hi:
-        problems.append(f"air_data: pressure altitude {air.pressure_altitude_m:.0f} m is outside "
+        problems.append(f"air_data: pressure altitude {air.pressure_altitude_m:.6g} m is outside "
                         f"the model's range [{lo:.0f}, {hi:.0f}] m")
     if not MACH_RANGE[0] < air.mach <= MACH_RANGE[1]:
         problems.append(f"air_data: Mach {air.mach:.3f} is outside (0, {MACH_RANGE[1]}]")
-    for name in ("roll_rad", "vertical_speed_mps"):
-        value = getattr(air, name)
-        if not math.isfinite(value):
-            problems.append(f"air_data: {name} is {value}")
+    if abs(air.roll_rad) > MAX_ROLL_RAD:
+        problems.append(f"air_data: roll {math.degrees(air.roll_rad):.3g}° is beyond ±90°: "
+                        f"not level flight, or a failed attitude sensor")
+    if abs(air.vertical_speed_mps) > MAX_VERTICAL_SPEED_MPS:
+        problems.append(f"air_data: vertical speed {air.vertical_speed_mps:.3g} m/s is beyond "
+                        f"±{MAX_VERTICAL_SPEED_MPS:.0f} m/s")
+    return problems
+
+
+def check_airspeed(tas_mps: float, stall_tas_mps: float) -> list[str]:
+    """Rule A3: an airspeed under half the stall speed is not flight (or not a sensor)."""
+    if tas_mps < MIN_AIRSPEED_OVER_STALL * stall_tas_mps:
+        return [f"air_data: airspeed {tas_mps:.3g} m/s is below half the stall speed "
+                f"({stall_tas_mps:.0f} m/s): not in flight, or a failed air-data sensor"]
+    return []
+
+
+def check_masses(gross_mass_kg: float, fuel_mass_kg: float | None, aircraft: Aircraft,
+                 topic: str = "engine_state") -> list[str]:
+    """Rule E1 (also used by ``oei-perf point``); ``fuel_mass_kg`` None = not given."""
+    values = {"gross mass": gross_mass_kg}
+    if fuel_mass_kg is not None:
+        values["fuel mass"] = fuel_mass_kg
+    problems = [f"{topic}: {p}" for p in _bad_numbers(values)]
+    if problems:
+        return problems
+    m = aircraft.mass
+    if gross_mass_kg < m.operating_empty_kg:
+        problems.append(f"{topic}: gross mass {gross_mass_kg:.6g} kg is below the operating "
+                        f"empty mass {m.operating_empty_kg:.0f} kg")
+    elif gross_mass_kg > m.max_takeoff_kg:
+        problems.append(f"{topic}: gross mass {gross_mass_kg:.6g} kg is above MTOW "
+                        f"{m.max_takeoff_kg:.0f} kg")
+    if fuel_mass_kg is None:
+        return problems
+    if fuel_mass_kg < 0:
+        problems.append(f"{topic}: fuel mass {fuel_mass_kg:.6g} kg is negative")
+    elif fuel_mass_kg > m.fuel_capacity_kg * 1.001:
+        problems.append(f"{topic}: fuel mass {fuel_mass_kg:.6g} kg is above the "
+                        f"capacity {m.fuel_capacity_kg:.0f} kg")
+    floor = m.operating_empty_kg * (1.0 - EMPTY_MASS_TOLERANCE_FRACTION)
+    if fuel_mass_kg >= 0 and gross_mass_kg - fuel_mass_kg < floor:
+        problems.append(f"{topic}: fuel mass {fuel_mass_kg:.6g} kg does not fit gross mass "
+                        f"{gross_mass_kg:.6g} kg: the rest would be below the empty mass")
+    return problems
+
+
+def check_engines(state: EngineStateInput, aircraft: Aircraft) -> list[str]:
+    """Rules E2 and E3."""
+    p = aircraft.propulsion
+    if len(state.engines) != p.engine_count:
+        return [f"engine_state lists {len(state.engines)} engines, the aircraft has "
+                f"{p.engine_count}"]
+    problems: list[str] = []
+    indices = [e.index for e in state.engines]
+    if len(set(indices)) != len(indices):
+        problems.append(f"engine_state: engine indices {indices} are not unique")
+    static = p.static_thrust_sea_level_n
+    for e in state.engines:
+        if not 0 <= e.index < p.engine_count:
+            problems.append(f"engine_state: engine index {e.index} is out of range "
+                            f"0..{p.engine_count - 1}")
+            continue
+        want = p.engine_sides[e.index]
+        have = "left" if e.side == SIDE_LEFT else ("right" if e.side == 1 else f"side {e.side}")
+        if have != want:
+            problems.append(f"engine_state: engine {e.index} reported on the {have}, the "
+                            f"aircraft has it on the {want}")
+        bounds = (("N1", e.n1_fraction, 0.0, p.max_n1_fraction, ""),
+                  ("fuel flow", e.fuel_flow_kgps, 0.0, p.max_fuel_flow_kgps, " kg/s"))
+        for name, value, lo, hi, unit in bounds:
+            if not (math.isfinite(value) and lo <= value <= hi):
+                problems.append(f"engine_state: engine {e.index} {name} {value:.4g}{unit} is "
+                                f"outside [{lo:g}, {hi:g}]{unit}")
+        if not math.isnan(e.thrust_n):              # NaN = the source does not know it
+            lo, hi = p.min_thrust_over_static * static, p.max_thrust_over_static * static
+            if not (math.isfinite(e.thrust_n) and lo <= e.thrust_n <= hi):
+                problems.append(f"engine_state: engine {e.index} thrust {e.thrust_n:.4g} N is "
+                                f"outside [{lo:.0f}, {hi:.0f}] N")
     return problems
 
 
 def check_engine_state(state: EngineStateInput, aircraft: Aircraft) -> list[str]:
-    problems = [f"engine_state: {p}" for p in _bad_numbers(
-        {"gross mass": state.gross_mass_kg, "fuel mass": state.fuel_mass_kg,
-         "stamp": state.stamp_s})]
-    if problems:
-        return problems
-    m = aircraft.mass
-    if state.gross_mass_kg <= 0:
-        problems.append(f"engine_state: gross mass {state.gross_mass_kg:.0f} kg is not positive")
-    elif state.gross_mass_kg > m.max_takeoff_kg:
-        problems.append(f"engine_state: gross mass {state.gross_mass_kg:.0f} kg is above MTOW "
-                        f"{m.max_takeoff_kg:.0f} kg")
-    if state.fuel_mass_kg < 0:
-        problems.append(f"engine_state: fuel mass {state.fuel_mass_kg:.0f} kg is negative")
-    elif state.fuel_mass_kg > m.fuel_capacity_kg * 1.001:
-        problems.append(f"engine_state: fuel mass {state.fuel_mass_kg:.0f} kg is above the "
-                        f"capacity {m.fuel_capacity_kg:.0f} kg")
-    if state.gross_mass_kg > 0 and state.fuel_mass_kg > state.gross_mass_kg:
-        problems.append("engine_state: fuel mass exceeds gross mass")
+    """Rules E1-E3."""
+    return check_masses(state.gross_mass_kg, state.fuel_mass_kg, aircraft) + \
+        check_engines(state, aircraft)
+
+
+def check_flight_condition(aircraft: Aircraft, altitude_m: float, mass_kg: float,
+                           fuel_mass_kg: float | None = None) -> list[str]:
+    """The condition rules that apply to a what-if query (``oei-perf point``)."""
+    problems = check_masses(mass_kg, fuel_mass_kg, aircraft, topic="condition")
+    lo, hi = ALTITUDE_RANGE_M
+    if not (math.isfinite(altitude_m) and lo <= altitude_m <= hi):
+        problems.append(f"condition: pressure altitude {altitude_m:.6g} m is outside the "
+                        f"model's range [{lo:.0f}, {hi:.0f}] m")
     return problems

@@ -52,7 +52,15 @@ mass:                        # thesis Table 6
   max_landing_kg: 51710.0
   max_zero_fuel_kg: 47625.0
   fuel_capacity_kg: 14410.0
-  reserve_fuel_fraction: 0.10    # thesis §4.9.1 and §5.3: 10 % of the fuel is reserve
+  # Operating empty mass: Boeing, "737 Airplane Characteristics for Airport Planning"
+  # (D6-58325-6), 737-300 typical OEW 72,360 lb = 32,820 kg. A gross mass below it (less the
+  # tolerance below) is not an aircraft in flight: the advisor rejects it.
+  operating_empty_kg: 32820.0
+  # The one definition of the reserve: a fraction of the TANK CAPACITY, i.e. a fixed mass
+  # (1,441 kg here), kept unburnt. Thesis §4.9.1 and §5.3 keep 10 % of the fuel as reserve; with
+  # full tanks, as in every thesis table, the two readings are the same mass. A fraction of the
+  # fuel on board would shrink as the fuel is burnt, which no reserve does.
+  reserve_fuel_fraction: 0.10
 
 aerodynamics:
   cd0_clean: 0.016               # thesis Table 9, clean configuration
@@ -176,6 +184,17 @@ propulsion:
   # BPR-6.5 chart's max-cruise line already sits at the CFM56-3's MCT at these altitudes.
   # This is not Table 22 data (the OEI cruise rows stay an independent check).
   max_continuous_over_cruise: 0.993
+  # Engine sides by index (index 0 = the left-most engine, as in oei_advisor_msgs/EngineStatus).
+  engine_sides: [left, right]
+  # Physical bounds of the engine signals, for input validation (a value outside is a failed
+  # sensor or a bad publisher, never data). CFM56-3B2: N1 red line 106 % (FAA TCDS E2GL),
+  # take-off fuel flow ≈ 1.1 kg/s (SFC 0.39 /h at 98 kN); the bounds leave a margin above both.
+  # Net thrust may be negative (windmilling ram drag) down to about a quarter of the static
+  # thrust.
+  max_n1_fraction: 1.10
+  max_fuel_flow_kgps: 1.6
+  max_thrust_over_static: 1.10
+  min_thrust_over_static: -0.25
 
 control_limits:
   rudder_deg: 15.0          # thesis §5.4.5 / §6.5.3: max rudder 15°
@@ -183,6 +202,12 @@ control_limits:
   elevator_deg: 25.0        # thesis §4.9.2: 25-30° stalls the tail
   angle_of_attack_deg: 20.0 # thesis §4.9.2
   bank_toward_live_engine_deg: 5.0   # thesis §5.3, FAR 25.149
+
+# Certified speed limits: FAA Type Certificate Data Sheet A16WE (Boeing 737), 737-300:
+# Vmo 340 KCAS, Mmo 0.82. They bound Vmax and every advised speed.
+speed_limits:
+  vmo_cas_kt: 340.0
+  mmo: 0.82
 
 # Model variants. Each names how the model is computed and its calibration.
 variants:

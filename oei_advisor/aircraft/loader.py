@@ -17,6 +17,8 @@ import numpy as np
 import yaml
 
 DEFAULT_AIRCRAFT = "b737_300.yaml"
+KT_TO_MPS = 1852.0 / 3600.0
+SIDE_NAMES = ("left", "right")
 
 
 class AircraftDataError(ValueError):
@@ -75,7 +77,26 @@ class MassData:
     max_landing_kg: float = _r(1000.0, 700_000.0)
     max_zero_fuel_kg: float = _r(1000.0, 700_000.0)
     fuel_capacity_kg: float = _r(100.0, 300_000.0)
-    reserve_fuel_fraction: float = _r(0.0, 0.5)
+    operating_empty_kg: float = _r(500.0, 500_000.0)
+    reserve_fuel_fraction: float = _r(0.0, 0.5)      # of the tank capacity (a fixed mass)
+
+    @property
+    def reserve_fuel_kg(self) -> float:
+        """The reserve as a mass: ``reserve_fuel_fraction`` of the tank capacity."""
+        return self.reserve_fuel_fraction * self.fuel_capacity_kg
+
+
+def reserve_fuel_kg(mass: MassData, fraction: float | None = None) -> float:
+    """The one definition of the reserve: a fraction (default the aircraft file's) of the
+    tank capacity, kept unburnt."""
+    f = mass.reserve_fuel_fraction if fraction is None else fraction
+    return f * mass.fuel_capacity_kg
+
+
+def usable_fuel_kg(mass: MassData, fuel_on_board_kg: float, fraction: float | None = None
+                   ) -> float:
+    """Fuel that may be burnt: the fuel on board less the reserve, never negative."""
+    return max(fuel_on_board_kg - reserve_fuel_kg(mass, fraction), 0.0)
 
 
 @dataclass(frozen=True)
@@ -131,6 +152,11 @@ class Propulsion:
     engine_lateral_arm_m: float = _r(0.5, 40.0)
     sfc_theta_exponent: float = _r(0.0, 1.5)
     max_continuous_over_cruise: float = _r(0.8, 1.5)
+    engine_sides: tuple[str, ...] = ("left", "right")   # by engine index
+    max_n1_fraction: float = _r(0.5, 2.0, 1.10)
+    max_fuel_flow_kgps: float = _r(0.01, 20.0, 1.6)
+    max_thrust_over_static: float = _r(0.5, 2.0, 1.10)
+    min_thrust_over_static: float = _r(-1.0, 0.0, -0.25)
     thrust_fit_a: tuple[float, ...] = ()
     thrust_fit_b: tuple[float, ...] = ()
     thrust_fit_c: tuple[float, ...] = ()
@@ -154,6 +180,14 @@ class ControlLimits:
     elevator_rad: float = _r(0.05, 0.7)
     angle_of_attack_rad: float = _r(0.05, 0.6)
     bank_toward_live_engine_rad: float = _r(0.0, 0.3)
+
+
+@dataclass(frozen=True)
+class SpeedLimits:
+    """Certified maximum operating speeds (Vmo as calibrated airspeed, Mmo)."""
+
+    vmo_cas_mps: float = _r(30.0, 400.0)
+    mmo: float = _r(0.2, 3.0)
 
 
 @dataclass(frozen=True)
@@ -199,6 +233,7 @@ class Aircraft:
     propulsion: Propulsion
     limits: ControlLimits
     variants: dict[str, Variant]
+    speed_limits: SpeedLimits = field(default_factory=lambda: SpeedLimits(174.9, 0.82))
     source: str = ""
 
     def variant(self, name: str) -> Variant:
@@ -223,6 +258,8 @@ def _to_si(raw: dict[str, Any], where: str) -> dict[str, Any]:
             out[key[: -len("_per_deg")] + "_per_rad"] = float(value) * 180.0 / math.pi
         elif key.endswith("_deg"):
             out[key[: -len("_deg")] + "_rad"] = math.radians(float(value))
+        elif key.endswith("_kt"):
+            out[key[: -len("_kt")] + "_mps"] = float(value) * KT_TO_MPS
         else:
             out[key] = value
     return out
@@ -253,6 +290,11 @@ def _build(cls: type, raw: dict[str, Any] | None, where: str, **extra: Any) -> A
                 )
         if isinstance(value, list) and f.name.startswith(("thrust_fit", "sfc_fit")):
             values[f.name] = tuple(float(v) for v in value)
+        if f.name == "engine_sides":
+            if not isinstance(value, list) or any(v not in SIDE_NAMES for v in value):
+                raise AircraftDataError(f"{where}.engine_sides: expected a list of "
+                                        f"{SIDE_NAMES}, got {value!r}")
+            values[f.name] = tuple(value)
     try:
         return cls(**values)
     except TypeError as exc:
@@ -328,6 +370,7 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
             propulsion=_propulsion(raw["propulsion"]),
             limits=_build(ControlLimits, raw["control_limits"], "control_limits"),
             variants={n: _variant(n, v) for n, v in raw["variants"].items()},
+            speed_limits=_build(SpeedLimits, raw["speed_limits"], "speed_limits"),
             source=source,
         )
     except KeyError as exc:
@@ -335,4 +378,10 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
     m = aircraft.mass
     if not m.max_zero_fuel_kg < m.max_takeoff_kg:
         raise AircraftDataError("mass: max zero-fuel mass must be below max take-off mass")
+    if not m.operating_empty_kg < m.max_zero_fuel_kg:
+        raise AircraftDataError("mass: operating empty mass must be below max zero-fuel mass")
+    p = aircraft.propulsion
+    if len(p.engine_sides) != p.engine_count:
+        raise AircraftDataError(f"propulsion.engine_sides lists {len(p.engine_sides)} engines, "
+                                f"engine_count is {p.engine_count}")
     return aircraft

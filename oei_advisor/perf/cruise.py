@@ -132,6 +132,9 @@ def step_integration(model: PerformanceModel, mach: ArrayLike, altitude_m: float
                         perf_factor)
 
 
+MIN_FUEL_FOR_BREGUET_KG = 1.0
+
+
 @dataclass(frozen=True)
 class Optimum:
     objective: Objective
@@ -164,7 +167,7 @@ def usable_speed_range(envelope: SpeedEnvelope, model: PerformanceModel) -> tupl
     if not envelope.level_flight_possible:
         return float("nan"), float("nan")
     lo = envelope.lowest_usable_mach
-    hi = min(envelope.max_level_mach, model.variant.sweep_max_mach)
+    hi = min(envelope.max_speed_mach, model.variant.sweep_max_mach)   # Vmo/Mmo bound it
     if lo >= hi:
         return float("nan"), float("nan")
     return lo, hi
@@ -191,7 +194,15 @@ def optimum(model: PerformanceModel, objective: Objective, altitude_m: float,
                             res.endurance_s / perf_factor, res.specific_range_mpkg / perf_factor,
                             res.fuel_flow_kgps * perf_factor)
 
+    # With no fuel to burn (mass_final = mass_initial) range and endurance are zero at every
+    # speed; the optimum is then the limit of a vanishing burn: the best instantaneous specific
+    # range (Eq. 33) or specific endurance (Eq. 35), not the lowest speed of a flat zero.
+    instantaneous = mass_initial_kg - mass_final_kg < MIN_FUEL_FOR_BREGUET_KG
+
     def score(res: CruiseResult) -> np.ndarray:
+        if instantaneous:
+            return res.specific_range_mpkg if objective is Objective.RANGE else \
+                1.0 / res.fuel_flow_kgps
         return res.range_m if objective is Objective.RANGE else res.endurance_s
 
     grid = np.linspace(lo, hi, n_grid)

@@ -1,5 +1,6 @@
 """Speed envelope and altitude capability: Vstall (Eq. 14), Vmca (Eq. 26), Vmin/Vmax from
-thrust available = drag (§4.8.1, §5.5), and the ceiling / drift-down altitude."""
+thrust available = drag (§4.8.1, §5.5), the certified Vmo/Mmo, and the ceiling / drift-down
+altitude."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from oei_advisor.perf.atmosphere import G0_MPS2, Atmosphere, isa
+from oei_advisor.perf.atmosphere import G0_MPS2, Atmosphere, isa, mach_from_cas
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 
 MACH_FLOOR = 0.10                  # lowest Mach the sweeps consider
@@ -25,19 +26,39 @@ class SpeedEnvelope:
     stall_mach: float
     vmca_mach: float
     min_level_mach: float          # Vmin: low-speed thrust = drag crossing (NaN: none above floor)
-    max_level_mach: float          # Vmax: high-speed crossing, or the sweep cap
-    max_level_capped: bool         # Vmax is the variant's sweep cap, not a crossing
+    max_level_mach: float          # high-speed thrust = drag crossing, or the sweep cap
+    max_level_capped: bool         # that is the variant's sweep cap, not a crossing
     speed_of_sound_mps: float
+    max_operating_mach: float = float("inf")   # the lower of Mmo and Vmo (CAS) here
 
     @property
     def level_flight_possible(self) -> bool:
         return bool(np.isfinite(self.max_level_mach))
 
     @property
+    def max_speed_mach(self) -> float:
+        """Vmax as advised: the lower of thrust = drag and Vmo/Mmo (a hard limit)."""
+        return float(min(self.max_level_mach, self.max_operating_mach))
+
+    @property
+    def max_speed_limit(self) -> str:
+        """What sets :attr:`max_speed_mach`: "thrust", "vmo_mmo" or "sweep"."""
+        if self.max_operating_mach < self.max_level_mach:
+            return "vmo_mmo"
+        return "sweep" if self.max_level_capped else "thrust"
+
+    @property
     def lowest_usable_mach(self) -> float:
         """The slowest speed that is above stall, above Vmca and sustainable."""
         candidates = [self.stall_mach, self.min_level_mach, self.vmca_mach, MACH_FLOOR]
         return float(np.nanmax(np.asarray(candidates, dtype=float)))
+
+
+def max_operating_mach(model: PerformanceModel, altitude_m: ArrayLike) -> np.ndarray:
+    """The certified limit as a Mach number: min(Mmo, Mach of Vmo CAS at this altitude)."""
+    lim = model.aircraft.speed_limits
+    vmo_mach = mach_from_cas(lim.vmo_cas_mps, isa(altitude_m).pressure_pa)
+    return np.minimum(vmo_mach, lim.mmo)
 
 
 def stall_tas_mps(model: PerformanceModel, altitude_m: ArrayLike, mass_kg: ArrayLike,
@@ -95,8 +116,7 @@ def vmca_lateral_tas_mps(model: PerformanceModel, altitude_m: float, mass_kg: fl
     first = int(np.argmax(ok))
     if first == 0:
         return float(grid[0] * atm.speed_of_sound_mps)
-    # the control excess is smooth in Mach: linear interpolation on the fine grid is within
-    # 1e-4 Mach of a brentq root (checked in test_envelope)
+    # the control excess is smooth in Mach: linear interpolation on the 0.0025-Mach grid
     m0, m1 = grid[first - 1], grid[first]
     e0, e1 = excess[first - 1], excess[first]
     root = m0 + (m1 - m0) * e0 / (e0 - e1)
@@ -142,7 +162,7 @@ def speed_envelope(model: PerformanceModel, altitude_m: float, mass_kg: float,
         stall_mach=float(stall_tas_mps(model, altitude_m, mass_kg)) / a,
         vmca_mach=vmca_tas_mps(model, altitude_m, mass_kg, engine_out) / a,
         min_level_mach=low, max_level_mach=high, max_level_capped=capped,
-        speed_of_sound_mps=a,
+        speed_of_sound_mps=a, max_operating_mach=float(max_operating_mach(model, altitude_m)),
     )
 
 
@@ -197,6 +217,7 @@ class DriftDown:
     holdable: bool
     target_altitude_m: float      # the level-off altitude (= ceiling) when not holdable
     target_mach: float            # speed of the best excess thrust at the target (≈ best L/D)
+    target_tas_mps: float = float("nan")   # that speed as TAS at the TARGET altitude
 
 
 def drift_down(model: PerformanceModel, altitude_m: float, mass_kg: float,
@@ -208,4 +229,5 @@ def drift_down(model: PerformanceModel, altitude_m: float, mass_kg: float,
     if altitude_m <= ceiling:
         return DriftDown(True, float("nan"), float("nan"))
     _, mach = max_excess_thrust_n(model, ceiling, mass_kg, engine_out)
-    return DriftDown(False, ceiling, mach)
+    mach = float(min(mach, max_operating_mach(model, ceiling)))
+    return DriftDown(False, ceiling, mach, mach * float(isa(ceiling).speed_of_sound_mps))

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from oei_advisor.aircraft.loader import usable_fuel_kg as usable_fuel
 from oei_advisor.perf.atmosphere import isa
 from oei_advisor.perf.cruise import Objective, Optimum, Schedule, optimum
 from oei_advisor.perf.envelope import (
@@ -38,7 +39,8 @@ class TrimState:
     trim_drag_fraction: float
     drag_n: float
     fuel_flow_kgps: float
-    limiting_surface: str            # "" when every surface is within its limit
+    limiting_surface: str            # "" when every limit holds; else the worst one
+    lift_coefficient: float = float("nan")
 
     @property
     def feasible(self) -> bool:
@@ -46,18 +48,22 @@ class TrimState:
 
 
 def trim_state(model: PerformanceModel, lf: LevelFlight) -> TrimState:
+    """Trim at one speed with its hard-limit check: every control within its deflection
+    limit, the angle of attack within its limit and the lift coefficient at most CLmax (Eq. 14:
+    a CL above CLmax is below the stall speed, whatever the angle of attack says)."""
     lim = model.aircraft.limits
     checks = (("rudder", float(lf.rudder_rad), lim.rudder_rad),
               ("aileron", float(lf.aileron_rad), lim.aileron_rad),
               ("elevator", float(lf.elevator_rad), lim.elevator_rad),
-              ("angle_of_attack", float(lf.angle_of_attack_rad), lim.angle_of_attack_rad))
-    worst = max(checks, key=lambda c: abs(c[1]) / c[2])
-    limiting = worst[0] if abs(worst[1]) > worst[2] else ""
+              ("angle_of_attack", float(lf.angle_of_attack_rad), lim.angle_of_attack_rad),
+              ("lift_coefficient", float(lf.cl), model.aircraft.aero.cl_max_clean))
+    worst = max(checks, key=lambda c: abs(c[1]) / c[2] if np.isfinite(c[1]) else np.inf)
+    limiting = worst[0] if not abs(worst[1]) <= worst[2] else ""
     return TrimState(float(lf.mach), float(lf.tas_mps), float(lf.rudder_rad),
                      float(lf.aileron_rad), float(lf.elevator_rad), float(lf.bank_rad),
                      float(lf.angle_of_attack_rad), float(lf.sideslip_rad),
                      float(lf.trim_drag_fraction), float(lf.drag_n), float(lf.fuel_flow_kgps),
-                     limiting)
+                     limiting, float(lf.cl))
 
 
 @dataclass(frozen=True)
@@ -75,22 +81,33 @@ class PointAnalysis:
     turn: TurnRecommendation
 
 
+def default_fuel_on_board_kg(model: PerformanceModel, mass_kg: float) -> float:
+    """The thesis's loading when no fuel is given: full tanks, or as much as the mass allows
+    above the max zero-fuel mass."""
+    m = model.aircraft.mass
+    return min(m.fuel_capacity_kg, max(mass_kg - m.max_zero_fuel_kg, 0.0))
+
+
 def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
                   engine_out: EngineOut = EngineOut.NONE, *, usable_fuel_kg: float | None = None,
+                  fuel_on_board_kg: float | None = None,
                   mach: float | None = None, turn_bank_rad: float = DEFAULT_TURN_BANK_RAD,
                   schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
                   perf_factor: float = 1.0, residual_climb_mps: float = 0.0) -> PointAnalysis:
     """Envelope + ceiling/drift-down + both optima + trim + turn at one condition.
 
-    ``usable_fuel_kg`` is the fuel to burn (above the reserve); by default the fuel the mass
-    allows above the max zero-fuel mass, capped at the tank capacity, less the reserve fraction.
-    The trim and turn are evaluated at ``mach`` (default: the best-range Mach, or the
-    drift-down speed when the altitude cannot be held).
+    ``usable_fuel_kg`` is the fuel to burn; by default the fuel on board
+    (``fuel_on_board_kg``, else :func:`default_fuel_on_board_kg`) less the reserve
+    (:func:`oei_advisor.aircraft.loader.usable_fuel_kg`). With no usable fuel the optima are
+    the instantaneous ones. The trim is evaluated at ``mach`` at the present altitude, or by
+    default at the best-range Mach, or, when the altitude cannot be held, at the drift-down
+    speed at the level-off altitude; the turn at ``mach`` (default the best-range Mach).
     """
     ac = model.aircraft
     if usable_fuel_kg is None:
-        fuel = min(ac.mass.fuel_capacity_kg, max(mass_kg - ac.mass.max_zero_fuel_kg, 0.0))
-        usable_fuel_kg = fuel * (1.0 - ac.mass.reserve_fuel_fraction)
+        fob = default_fuel_on_board_kg(model, mass_kg) if fuel_on_board_kg is None else \
+            fuel_on_board_kg
+        usable_fuel_kg = usable_fuel(ac.mass, fob)
     mass_final = max(mass_kg - usable_fuel_kg, 1.0)
     env = speed_envelope(model, altitude_m, mass_kg, engine_out)
     ceiling = ceiling_m(model, mass_kg, engine_out, residual_climb_mps)
@@ -99,15 +116,18 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
                      schedule, env, perf_factor, refine=False)
     best_e = optimum(model, Objective.ENDURANCE, altitude_m, mass_kg, mass_final, engine_out,
                      schedule, env, perf_factor, refine=False)
+    trim_alt = altitude_m
     if mach is None:
-        mach = best_r.mach if best_r.feasible else (dd.target_mach if not dd.holdable else
-                                                    float("nan"))
+        if not dd.holdable:
+            mach, trim_alt = dd.target_mach, dd.target_altitude_m
+        else:
+            mach = best_r.mach if best_r.feasible else float("nan")
     trim = None
-    turn_mach = mach if np.isfinite(mach) else 0.45
     if np.isfinite(mach):
-        trim = trim_state(model, model.level_flight(mach, altitude_m, mass_kg, engine_out,
-                                                    atm=isa(altitude_m)))
+        trim = trim_state(model, model.level_flight(mach, trim_alt, mass_kg, engine_out,
+                                                    atm=isa(trim_alt)))
+    turn_mach = best_r.mach if trim_alt != altitude_m else mach
+    turn_mach = turn_mach if np.isfinite(turn_mach) else 0.45
     turn = preferred_turn(model, turn_mach, altitude_m, mass_kg, engine_out, turn_bank_rad)
     return PointAnalysis(altitude_m, mass_kg, usable_fuel_kg, engine_out, env, ceiling, dd,
                          best_r, best_e, trim, turn)
-
