@@ -216,7 +216,7 @@ def test_perf_factor_ignores_unsteady_flight_and_can_be_fixed() -> None:
     for i in range(300):                       # climbing at 5 m/s: not steady
         t = i * 0.1
         adv.update_air_data(air(t, vertical_speed_mps=5.0))
-        adv.update_engine_state(engines(t, "right", ff_each=2.0))
+        adv.update_engine_state(engines(t, "right", ff_each=1.2))
     assert adv.perf.factor == 1.0 and adv.perf.samples == 0
     adv.reconfigure(perf_factor_mode="fixed", perf_factor_value=1.1)
     adv.update_air_data(air(40.0))

@@ -42,7 +42,9 @@ float64 best_endurance_fuel_flow_kgps
 float64 stall_tas_mps
 float64 vmca_tas_mps
 float64 min_level_tas_mps             # Vmin: thrust available = drag, low-speed side
-float64 max_level_tas_mps             # Vmax: thrust available = drag, high-speed side
+float64 max_level_tas_mps             # Vmax: the lower of thrust available = drag (high-speed
+                                      # side) and Vmo/Mmo
+float64 max_operating_tas_mps         # Vmo/Mmo (certified limit) at the present altitude
 
 # the loiter question, with all engines operating: would shutting one engine down now help?
 float64 one_engine_out_best_endurance_s   # predicted best endurance after a shutdown (NaN if OEI)

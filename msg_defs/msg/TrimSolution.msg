@@ -11,5 +11,6 @@ float64 bank_rad                  # positive right wing down
 float64 angle_of_attack_rad
 float64 sideslip_rad
 float64 trim_drag_fraction        # (drag with deflected controls and windmilling - clean drag) / clean drag
-bool feasible                     # every surface within its limit
-string limiting_surface           # "", "rudder", "aileron", "elevator" or "angle_of_attack"
+bool feasible                     # every surface, the AoA and the lift coefficient within limits
+string limiting_surface           # "", "rudder", "aileron", "elevator", "angle_of_attack" or
+                                  # "lift_coefficient" (CL above CLmax: below the stall speed)

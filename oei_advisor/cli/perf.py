@@ -81,9 +81,13 @@ def point_dict(p: PointAnalysis) -> dict[str, Any]:
         "stall_tas_mps": env.stall_mach * a, "vmca_tas_mps": env.vmca_mach * a,
         "min_level_tas_mps": env.min_level_mach * a, "max_level_tas_mps": env.max_level_mach * a,
         "max_level_capped_by_sweep": env.max_level_capped,
+        "max_operating_tas_mps": env.max_operating_mach * a,
+        "max_speed_tas_mps": env.max_speed_mach * a, "max_speed_limit": env.max_speed_limit,
         "ceiling_m": p.ceiling_m, "altitude_holdable": p.drift_down.holdable,
         "driftdown_altitude_m": p.drift_down.target_altitude_m,
         "driftdown_mach": p.drift_down.target_mach,
+        "driftdown_tas_mps": p.drift_down.target_tas_mps,
+        "trim_altitude_m": p.trim_altitude_m, "warnings": list(p.warnings),
     }
     for name, opt in (("best_range", p.best_range), ("best_endurance", p.best_endurance)):
         out[name] = {"mach": opt.mach, "tas_mps": opt.tas_mps, "range_m": opt.range_m,
@@ -100,11 +104,35 @@ def point_dict(p: PointAnalysis) -> dict[str, Any]:
     return _clean(out)
 
 
+def point_problems(aircraft, args: argparse.Namespace) -> list[str]:
+    """The impossible inputs of ``oei-perf point``, in words (the advisor's own rules)."""
+    from oei_advisor.advisor.input_checks import MACH_RANGE, check_flight_condition
+
+    problems = check_flight_condition(aircraft, args.alt_ft * FT_TO_M, args.mass_kg,
+                                      args.fuel_kg)
+    if args.mach is not None and not (math.isfinite(args.mach) and
+                                      MACH_RANGE[0] < args.mach <= MACH_RANGE[1]):
+        problems.append(f"--mach {args.mach} is outside (0, {MACH_RANGE[1]}]")
+    if args.usable_fuel_kg is not None and not (
+            math.isfinite(args.usable_fuel_kg) and
+            0 <= args.usable_fuel_kg <= aircraft.mass.fuel_capacity_kg):
+        problems.append(f"--usable-fuel-kg {args.usable_fuel_kg} is outside "
+                        f"[0, {aircraft.mass.fuel_capacity_kg:.0f}] kg")
+    if not (math.isfinite(args.turn_bank_deg) and 5.0 <= args.turn_bank_deg <= 45.0):
+        problems.append(f"--turn-bank-deg {args.turn_bank_deg} is outside [5, 45]")
+    return problems
+
+
 def cmd_point(args: argparse.Namespace) -> int:
-    model = PerformanceModel(load_aircraft(args.aircraft), args.model)
+    aircraft = load_aircraft(args.aircraft)
+    problems = point_problems(aircraft, args)
+    if problems:
+        print(f"oei-perf point: {'; '.join(problems)}", file=sys.stderr)
+        return 2
+    model = PerformanceModel(aircraft, args.model)
     p = analyse_point(model, args.alt_ft * FT_TO_M, args.mass_kg, EngineOut(args.engine_out),
-                      usable_fuel_kg=args.usable_fuel_kg, mach=args.mach,
-                      turn_bank_rad=math.radians(args.turn_bank_deg))
+                      usable_fuel_kg=args.usable_fuel_kg, fuel_on_board_kg=args.fuel_kg,
+                      mach=args.mach, turn_bank_rad=math.radians(args.turn_bank_deg))
     if args.json:
         print(json.dumps(point_dict(p), indent=1))
         return 0
@@ -114,8 +142,9 @@ def cmd_point(args: argparse.Namespace) -> int:
     a = p.envelope.speed_of_sound_mps
     con = Console()
 
-    def kt(mach: float) -> str:
-        return "—" if not math.isfinite(mach) else f"M{mach:.3f}  {mach * a / KT_TO_MPS:5.0f} KTAS"
+    def kt(mach: float, speed_of_sound_mps: float = a) -> str:
+        return "—" if not math.isfinite(mach) else \
+            f"M{mach:.3f}  {mach * speed_of_sound_mps / KT_TO_MPS:5.0f} KTAS"
 
     t = Table(title=f"{args.alt_ft:.0f} ft, {args.mass_kg:.0f} kg, engine out: "
               f"{args.engine_out}  ({args.model} model)", show_header=False)
@@ -127,10 +156,13 @@ def cmd_point(args: argparse.Namespace) -> int:
     t.add_row("Vmin (T = D)", kt(env.min_level_mach))
     t.add_row("Vmax (T = D)", kt(env.max_level_mach) + ("  (sweep cap)" if env.max_level_capped
                                                         else ""))
+    t.add_row("Vmo/Mmo", kt(env.max_operating_mach) +
+              ("  (limits Vmax)" if env.max_speed_limit == "vmo_mmo" else ""))
     t.add_row("ceiling", f"{p.ceiling_m / FT_TO_M:,.0f} ft")
-    t.add_row("altitude holdable", "yes" if p.drift_down.holdable else
-              f"NO: drift down to {p.drift_down.target_altitude_m / FT_TO_M:,.0f} ft at "
-              f"{kt(p.drift_down.target_mach)}")
+    dd = p.drift_down
+    t.add_row("altitude holdable", "yes" if dd.holdable else
+              f"NO: drift down to {dd.target_altitude_m / FT_TO_M:,.0f} ft at "
+              f"{kt(dd.target_mach, dd.target_tas_mps / dd.target_mach)} there")
     for name, o in (("best range", p.best_range), ("best endurance", p.best_endurance)):
         if not o.feasible:
             t.add_row(name, "no sustainable speed at this altitude")
@@ -140,7 +172,9 @@ def cmd_point(args: argparse.Namespace) -> int:
                   f"   FF {o.fuel_flow_kgps * 3600:,.0f} kg/h")
     if p.trim:
         tr = p.trim
-        t.add_row(f"trim at {kt(tr.mach)}",
+        where = "" if p.trim_altitude_m == p.altitude_m else \
+            f" at {p.trim_altitude_m / FT_TO_M:,.0f} ft"
+        t.add_row(f"trim at M{tr.mach:.3f} {tr.tas_mps / KT_TO_MPS:.0f} KTAS{where}",
                   f"rudder {math.degrees(tr.rudder_rad):+.2f}°  aileron "
                   f"{math.degrees(tr.aileron_rad):+.2f}°  elevator "
                   f"{math.degrees(tr.elevator_rad):+.2f}°  bank {math.degrees(tr.bank_rad):+.2f}°"
@@ -149,6 +183,9 @@ def cmd_point(args: argparse.Namespace) -> int:
         t.add_row("trim drag", f"{100 * tr.trim_drag_fraction:.1f} % of clean drag" +
                   (f"   LIMIT: {tr.limiting_surface}" if tr.limiting_surface else ""))
     t.add_row("preferred turn", f"{p.turn.preferred.name}: {p.turn.reason}")
+    for w in p.warnings:
+        t.add_row("[bold red]WARNING[/]", w)
+    t.add_row("fuel", f"{p.usable_fuel_kg:,.0f} kg usable above the reserve")
     con.print(t)
     return 0
 
@@ -215,7 +252,11 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--mass-kg", type=float, required=True)
     s.add_argument("--engine-out", choices=[e.value for e in EngineOut], default="none")
     s.add_argument("--mach", type=float, default=None, help="speed for trim and turn")
-    s.add_argument("--usable-fuel-kg", type=float, default=None)
+    s.add_argument("--usable-fuel-kg", type=float, default=None,
+                   help="fuel to burn (default: the fuel on board less the reserve)")
+    s.add_argument("--fuel-kg", type=float, default=None,
+                   help="fuel on board (default: full tanks, or what the mass allows above "
+                        "the max zero-fuel mass)")
     s.add_argument("--turn-bank-deg", type=float, default=20.0)
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=cmd_point)

@@ -2,6 +2,13 @@
 
 A thin adapter around :class:`oei_advisor.advisor.Advisor`: it converts messages, keeps the
 parameters, runs the timer and publishes. All decisions are in the core.
+
+Failure is loud: every input is handed to the core with the node's clock at arrival, so a
+future stamp or a stale input is judged against this clock; a watchdog on the steady (wall)
+clock publishes INVALID advisories, with the reason, whenever the ROS clock cannot be trusted
+(``use_sim_time`` with no ``/clock``, or a ``/clock`` that stopped) or the regular timer has
+not published for two periods; and if even building the messages fails, minimal INVALID
+advisories go out instead of silence.
 """
 
 from __future__ import annotations
@@ -18,6 +25,7 @@ from rcl_interfaces.msg import (
     ParameterDescriptor,
     SetParametersResult,
 )
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -36,6 +44,7 @@ from oei_advisor.nodes.conversions import (
     air_data_from_msg,
     diagnostics_to_msg,
     engine_state_from_msg,
+    invalid_msgs,
     s_to_stamp,
 )
 from oei_advisor.perf.cruise import Objective, Schedule
@@ -54,6 +63,8 @@ SCHEDULES = {"constant_altitude_constant_speed": Schedule.CONSTANT_ALTITUDE_CONS
              "constant_lift_constant_speed": Schedule.CONSTANT_LIFT_CONSTANT_SPEED,
              "constant_altitude_constant_lift": Schedule.CONSTANT_ALTITUDE_CONSTANT_LIFT}
 VARIANTS = ("corrected", "thesis")
+WATCHDOG_PERIOD_S = 1.0          # steady-clock period of the watchdog
+CLOCK_STOPPED_S = 2.0            # a /clock that has not moved for this long is "stopped"
 
 
 def _float_range(lo: float, hi: float) -> list[FloatingPointRange]:
@@ -73,6 +84,9 @@ PARAMETERS: dict[str, tuple[Any, str, dict]] = {
                                                              _float_range(0.1, 50.0)}),
     "staleness_timeout_s": (1.0, "inputs older than this make the advisory invalid",
                             {"floating_point_range": _float_range(0.05, 60.0)}),
+    "future_stamp_tolerance_s": (0.5, "inputs stamped further than this ahead of the node's "
+                                 "clock are invalid", {"floating_point_range":
+                                                       _float_range(0.0, 10.0)}),
     "bank_toward_live_engine_deg": (0.0, "bank held toward the live engine for the trim advice; "
                                     "0 = zero-sideslip trim", {"floating_point_range":
                                                                _float_range(0.0, 10.0)}),
@@ -112,7 +126,12 @@ class AdvisorNode(Node):
         self.create_subscription(EngineState, "engine_state", self._on_engine_state, INPUT_QOS)
         self.timer = self.create_timer(1.0 / self.get_parameter("advisory_rate_hz").value,
                                        self.publish_advisories)
-        self.published = 0
+        # the watchdog runs on the steady clock: it fires even when sim time stands still
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._last_publish_steady_s = self._steady_s()
+        self._last_ros_ns = -1
+        self._ros_clock_moved_steady_s = self._steady_s()
+        self.watchdog = self.create_timer(WATCHDOG_PERIOD_S, self._watchdog, clock=self._steady)
         self.get_logger().info(
             f"OEI advisor up: {self.advisor.aircraft.name}, model '{variant}', objective "
             f"{self.get_parameter('objective').value}")
@@ -133,6 +152,7 @@ class AdvisorNode(Node):
         return AdvisorConfig(
             objective=OBJECTIVES[objective], schedule=SCHEDULES[schedule],
             staleness_timeout_s=float(v("staleness_timeout_s")),
+            future_stamp_tolerance_s=float(v("future_stamp_tolerance_s")),
             bank_toward_live_engine_rad=math.radians(float(v("bank_toward_live_engine_deg"))),
             reserve_fuel_fraction=float(v("reserve_fuel_fraction")),
             turn_bank_rad=math.radians(float(v("turn_bank_deg"))),
@@ -158,28 +178,65 @@ class AdvisorNode(Node):
                                            self.publish_advisories)
         return SetParametersResult(successful=True)
 
+    # -- clock -----------------------------------------------------------------------------
+    def _steady_s(self) -> float:
+        return self._steady.now().nanoseconds * 1e-9
+
+    def _now_s(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def clock_problem(self) -> str:
+        """Why the ROS clock cannot be trusted now, in words, or ""."""
+        ros_ns = self.get_clock().now().nanoseconds
+        steady = self._steady_s()
+        if ros_ns != self._last_ros_ns:
+            self._last_ros_ns = ros_ns
+            self._ros_clock_moved_steady_s = steady
+        if not self.get_parameter("use_sim_time").value:
+            return ""
+        if ros_ns == 0:
+            return "use_sim_time is set but no /clock has been received"
+        still = steady - self._ros_clock_moved_steady_s
+        if still > CLOCK_STOPPED_S:
+            return f"/clock has not advanced for {still:.1f} s (simulation paused or stopped)"
+        return ""
+
+    def _watchdog(self) -> None:
+        """On the steady clock: speak up when the ROS clock or the regular timer is silent."""
+        problem = self.clock_problem()
+        period = 1.0 / float(self.get_parameter("advisory_rate_hz").value)
+        silent = self._steady_s() - self._last_publish_steady_s
+        if problem or silent > max(2.0 * period, WATCHDOG_PERIOD_S):
+            self.publish_advisories(problem or f"no advisory for {silent:.1f} s")
+
     # -- inputs and outputs ----------------------------------------------------------------
     def _on_air_data(self, msg: AirData) -> None:
-        self.advisor.update_air_data(air_data_from_msg(msg))
+        self.advisor.update_air_data(air_data_from_msg(msg), received_s=self._now_s())
 
     def _on_engine_state(self, msg: EngineState) -> None:
-        changed = self.advisor.update_engine_state(engine_state_from_msg(msg))
+        changed = self.advisor.update_engine_state(engine_state_from_msg(msg),
+                                                   received_s=self._now_s())
         if changed or self.publish_on_input:   # engine configuration changed: at once
             self.publish_advisories()
 
-    def publish_advisories(self) -> None:
-        now_s = self.get_clock().now().nanoseconds * 1e-9
+    def publish_advisories(self, watchdog_reason: str = "") -> None:
+        now_s = self._now_s()
+        problem = self.clock_problem()
+        if watchdog_reason and not problem and watchdog_reason.startswith("no advisory"):
+            self.get_logger().warning(f"advisory timer silent: {watchdog_reason}")
+        result = self.advisor.compute(now_s, clock_problem=problem)
         try:
-            result = self.advisor.compute(now_s)
-        except Exception as exc:
-            self.get_logger().error(f"advisor core failed: {exc!r}")
-            return
-        speed, trim, turn = advisories_to_msgs(result, self.frame_id)
+            speed, trim, turn = advisories_to_msgs(result, self.frame_id)
+            diag = diagnostics_to_msg(result.diagnostics, s_to_stamp(now_s))
+        except Exception as exc:      # the last line of defence: never silence
+            reason = f"advisory could not be built: {type(exc).__name__}: {exc}"
+            self.get_logger().error(reason)
+            speed, trim, turn, diag = invalid_msgs(reason, now_s, self.frame_id)
         self.pub_speed.publish(speed)
         self.pub_trim.publish(trim)
         self.pub_turn.publish(turn)
-        self.pub_diag.publish(diagnostics_to_msg(result.diagnostics, s_to_stamp(now_s)))
-        self.published += 1
+        self.pub_diag.publish(diag)
+        self._last_publish_steady_s = self._steady_s()
 
 
 def main(argv: list[str] | None = None) -> int:

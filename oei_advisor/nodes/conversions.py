@@ -122,6 +122,7 @@ def speed_to_msg(s: SpeedAdvice, frame_id: str = "base_link") -> SpeedAdvisory:
     _optimum(msg, "best_endurance", s.best_endurance)
     msg.stall_tas_mps, msg.vmca_tas_mps = s.stall_tas_mps, s.vmca_tas_mps
     msg.min_level_tas_mps, msg.max_level_tas_mps = s.min_level_tas_mps, s.max_level_tas_mps
+    msg.max_operating_tas_mps = s.max_operating_tas_mps
     msg.one_engine_out_best_endurance_s = s.one_engine_out_best_endurance_s
     msg.shutdown_endurance_gain_fraction = s.shutdown_endurance_gain_fraction
     msg.shutdown_altitude_holdable = bool(s.shutdown_altitude_holdable)
@@ -194,3 +195,24 @@ def advisories_to_msgs(a: Advisories, frame_id: str = "base_link"
     speed = speed_to_msg(a.speed, frame_id)
     speed.computed_at = s_to_stamp(a.computed_at_s)
     return speed, trim_to_msg(a.trim, frame_id), turn_to_msg(a.turn, frame_id)
+
+
+def invalid_msgs(reason: str, now_s: float, frame_id: str = "base_link"
+                 ) -> tuple[SpeedAdvisory, TrimAdvisory, TurnAdvisory, DiagnosticArray]:
+    """Minimal INVALID advisories and an ERROR diagnostic, for when nothing else can be built:
+    every number NaN, the reason given."""
+    status = AdvisoryStatus(validity=AdvisoryStatus.INVALID, reason=reason)
+    stamp = s_to_stamp(now_s)
+    speed = SpeedAdvisory(status=status)
+    for name, kind in SpeedAdvisory.get_fields_and_field_types().items():
+        if kind == "double":
+            setattr(speed, name, NAN)
+    speed.computed_at = stamp
+    trim = TrimAdvisory(status=status, present=_trim(None), advised=_trim(None))
+    turn = TurnAdvisory(status=status, preferred_side=TurnAdvisory.SIDE_NONE, left=_side(None),
+                        right=_side(None), reason=reason)
+    for msg in (speed, trim, turn):
+        msg.header.stamp = stamp
+        msg.header.frame_id = frame_id
+    diag = diagnostics_to_msg((DiagnosticEntry("oei_advisor: advisory", 2, reason),), stamp)
+    return speed, trim, turn, diag

@@ -1,8 +1,9 @@
 """sim bridge node: JSBSim's 737 in process at 120 Hz, published as air_data / engine_state.
 
 Publishes ``air_data``, ``engine_state`` and ``sim/control_surfaces`` at ``publish_rate_hz``
-(default 50), and ``/clock`` whenever ``real_time_factor`` is not 1 (0 = as fast as possible,
-N = N times real time). Serves ``sim/set_engine_failure``. With ``follow_advisor`` the autopilot
+(default 50), and ``/clock`` at every ``real_time_factor`` (1 = real time, 0 = as fast as
+possible, N = N times real time), so a node with ``use_sim_time`` works with the bridge whatever
+the rate. Serves ``sim/set_engine_failure``. With ``follow_advisor`` the autopilot
 flies the advised target speed from ``advisor/speed`` and the advised bank from
 ``advisor/trim``. ``--scenario FILE`` (or the ``scenario_file`` parameter) plays a YAML
 timeline to its end and exits.
@@ -113,7 +114,7 @@ class SimBridgeNode(Node):
         self.pub_air = self.create_publisher(AirData, "air_data", SENSOR_QOS)
         self.pub_eng = self.create_publisher(EngineState, "engine_state", SENSOR_QOS)
         self.pub_ctl = self.create_publisher(ControlSurfaces, "sim/control_surfaces", SENSOR_QOS)
-        self.pub_clock = self.create_publisher(Clock, "/clock", 10) if self.rtf != 1.0 else None
+        self.pub_clock = self.create_publisher(Clock, "/clock", 10)
         self.create_service(SetEngineFailure, "sim/set_engine_failure", self._on_set_failure)
         self.create_subscription(SpeedAdvisory, "advisor/speed", self._on_speed, LATCHED_QOS)
         self.create_subscription(TrimAdvisory, "advisor/trim", self._on_trim, LATCHED_QOS)
@@ -199,8 +200,7 @@ class SimBridgeNode(Node):
 
     def publish(self, s: SimState) -> None:
         stamp = s_to_stamp(self.stamp())
-        if self.pub_clock is not None:
-            self.pub_clock.publish(Clock(clock=stamp))
+        self.pub_clock.publish(Clock(clock=stamp))
         air = air_data_to_msg(s, stamp_s=self.stamp())
         if self._fault("nan_mach"):
             air.mach = float("nan")

@@ -79,6 +79,28 @@ class PointAnalysis:
     best_endurance: Optimum
     trim: TrimState | None
     turn: TurnRecommendation
+    trim_altitude_m: float = float("nan")     # where the trim applies (the level-off altitude
+                                              # in a drift-down)
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """Where this advice lies outside the envelope's hard limits, in words."""
+        out: list[str] = []
+        if not self.drift_down.holdable:
+            out.append(f"above the ceiling ({self.ceiling_m:.0f} m): the altitude cannot be "
+                       f"held; drift down to {self.drift_down.target_altitude_m:.0f} m")
+        if not (self.best_range.feasible or self.best_endurance.feasible):
+            out.append("no sustainable speed at this altitude and mass")
+        if self.trim is not None and self.trim.limiting_surface:
+            out.append(f"trim at M{self.trim.mach:.3f} is beyond a hard limit: "
+                       f"{self.trim.limiting_surface}")
+        if self.trim is not None and self.trim.mach > self.envelope.max_operating_mach + 1e-9:
+            out.append(f"M{self.trim.mach:.3f} is above Vmo/Mmo "
+                       f"(M{self.envelope.max_operating_mach:.3f} here)")
+        if self.trim is not None and self.trim.mach < self.envelope.stall_mach and \
+                self.trim_altitude_m == self.altitude_m:
+            out.append(f"M{self.trim.mach:.3f} is below the clean stall speed")
+        return tuple(out)
 
 
 def default_fuel_on_board_kg(model: PerformanceModel, mass_kg: float) -> float:
@@ -130,4 +152,4 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
     turn_mach = turn_mach if np.isfinite(turn_mach) else 0.45
     turn = preferred_turn(model, turn_mach, altitude_m, mass_kg, engine_out, turn_bank_rad)
     return PointAnalysis(altitude_m, mass_kg, usable_fuel_kg, engine_out, env, ceiling, dd,
-                         best_r, best_e, trim, turn)
+                         best_r, best_e, trim, turn, trim_alt)
