@@ -215,3 +215,110 @@ def test_use_sim_time() -> None:
         assert isinstance(s.header.stamp, Time)
     finally:
         assert r.close() == 0
+
+
+# -- issue 10: attacks over DDS, against a node that publishes on every input ---------------
+
+@pytest.fixture
+def eager():
+    r = Rig("publish_on_input:=true")
+    yield r
+    assert r.close() == 0, "the node must exit 0 on SIGINT"
+
+
+def _stamp_s(m) -> float:
+    return m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+
+
+@pytest.mark.parametrize("ahead_s", [10.0, 3600.0, 1e6])
+def test_future_stamps_are_invalid_over_dds(eager: Rig, ahead_s: float) -> None:
+    assert eager.feed_until(lambda: valid(eager.speed[-1] if eager.speed else None), 30.0)
+    t = eager.feed(stamp_offset_s=ahead_s)
+    assert eager.h.spin_until(lambda: eager.latest_after(t - 1e-3) is not None, 5.0)
+    s = eager.latest_after(t - 1e-3)
+    assert s.status.validity == AdvisoryStatus.INVALID and "ahead" in s.status.reason
+    # then 3 s of silence: nothing VALID is published, and the timer keeps saying INVALID
+    n = len(eager.speed)
+    eager.h.spin_for(3.0)
+    assert len(eager.speed) > n
+    assert all(m.status.validity != AdvisoryStatus.VALID for m in eager.speed[n:])
+    assert eager.feed_until(lambda: valid(eager.speed[-1]), 10.0), "no recovery"
+
+
+def test_nanosec_overflow_stamp_is_invalid(eager: Rig) -> None:
+    assert eager.feed_until(lambda: valid(eager.speed[-1] if eager.speed else None), 30.0)
+    t = eager.now()
+    a = air_data_to_msg(air(t))
+    e = engine_state_to_msg(engines(t))
+    e.header.stamp.nanosec = 4294967295          # 4.29 s ahead of the integer second
+    eager.pub_air.publish(a)
+    eager.pub_eng.publish(e)
+    assert eager.h.spin_until(lambda: eager.latest_after(t) is not None, 5.0)
+    s = eager.latest_after(t)
+    assert s.status.validity == AdvisoryStatus.INVALID and "ahead" in s.status.reason
+
+
+def test_zero_stamp_then_glitch_does_not_move_the_perf_factor(eager: Rig) -> None:
+    """The issue's attack, as it was run: a pair stamped 0, then one pair with fuel flow 0.031
+    kg/s, then valid input. The next advisories stayed VALID with perf factor 0.70."""
+    assert eager.feed_until(lambda: valid(eager.speed[-1] if eager.speed else None), 30.0)
+    before = eager.speed[-1].perf_factor
+    eager.pub_air.publish(air_data_to_msg(air(0.0)))
+    eager.pub_eng.publish(engine_state_to_msg(engines(0.0)))
+    eager.h.spin_for(0.2)
+    eager.feed(eng_kw={"ff_each": 0.031})
+    eager.h.spin_for(0.2)
+    end = eager.now() + 3.0
+    while eager.now() < end:
+        eager.feed()
+        eager.h.spin_for(0.05)
+    s = eager.speed[-1]
+    assert valid(s)
+    assert abs(s.perf_factor - before) < 0.01
+
+
+def test_use_sim_time_without_clock_says_so() -> None:
+    """use_sim_time and no /clock: the node went quiet on its timer, and the engine-change
+    advisory was VALID with computed_at 0 while the inputs were 6.7 s old."""
+    r = Rig("use_sim_time:=true")
+    try:
+        t = r.now()
+        # inputs reach it (discovery takes a moment): its advisories carry their stamps
+        assert r.feed_until(lambda: bool(r.speed) and _stamp_s(r.speed[-1]) >= t, 20.0,
+                            eng_kw={"out": "none"})
+        r.feed(eng_kw={"out": "right"})            # an engine change: published at once
+        n = len(r.speed)
+        assert r.h.spin_until(lambda: len(r.speed) >= n + 2, 10.0)    # and on the watchdog
+        assert all(m.status.validity == AdvisoryStatus.INVALID for m in r.speed)
+        assert all("no /clock" in m.status.reason for m in r.speed[n:])
+        assert r.h.spin_until(lambda: any(
+            st.level == b"\x02" and "no /clock" in st.message
+            for d in r.diag for st in d.status), 5.0)
+    finally:
+        assert r.close() == 0
+
+
+def test_stopped_clock_is_invalid() -> None:
+    """A /clock that stops (simulation paused or killed): the last VALID advisory does not stay
+    latched; the watchdog publishes INVALID with the reason."""
+    from rosgraph_msgs.msg import Clock
+
+    from oei_advisor.nodes.conversions import s_to_stamp
+
+    r = Rig("use_sim_time:=true")
+    try:
+        clock_pub = r.h.node.create_publisher(Clock, "/clock", 10)
+        sim = [500.0]
+
+        def step() -> bool:
+            sim[0] += 0.05
+            clock_pub.publish(Clock(clock=s_to_stamp(sim[0])))
+            r.pub_air.publish(air_data_to_msg(air(sim[0] - 0.02)))
+            r.pub_eng.publish(engine_state_to_msg(engines(sim[0] - 0.02)))
+            r.h.spin_for(0.05)
+            return bool(r.speed) and valid(r.speed[-1])
+        assert r.h.spin_until(step, 30.0)
+        assert r.h.spin_until(lambda: "has not advanced" in r.speed[-1].status.reason, 10.0)
+        assert r.speed[-1].status.validity == AdvisoryStatus.INVALID
+    finally:
+        assert r.close() == 0

@@ -62,3 +62,22 @@ def test_every_advisory_has_header_and_status() -> None:
         assert fields["status"] == "oei_advisor_msgs/AdvisoryStatus", name
     for name in ("AirData", "EngineState"):
         assert getattr(module, name).get_fields_and_field_types()["header"] == "std_msgs/Header"
+
+
+def test_invalid_fallback_messages_serialise() -> None:
+    """The node's last line of defence (issue 10): minimal INVALID advisories, every number
+    NaN, that still serialise and carry the reason."""
+    import math
+
+    from rclpy.serialization import deserialize_message, serialize_message
+
+    from oei_advisor.nodes.conversions import invalid_msgs
+
+    speed, trim, turn, diag = invalid_msgs("advisory could not be built: boom", 12.5)
+    for msg in (speed, trim, turn):            # NaN != NaN: compare what must survive
+        back = deserialize_message(serialize_message(msg), type(msg))
+        assert back.status == msg.status and back.header == msg.header
+    assert deserialize_message(serialize_message(diag), type(diag)) == diag
+    assert speed.status.validity == speed.status.INVALID and "boom" in speed.status.reason
+    assert math.isnan(speed.target_mach) and math.isnan(trim.advised.rudder_rad)
+    assert diag.status[0].level == b"\x02"
