@@ -34,7 +34,40 @@ def test_engine_out_detected_within_1_s(demo_out: Path) -> None:
     # the shutdown (20 s into the scenario) is in the bag; the bridge waits for the recorder,
     # so the bag misses at most the first seconds
     assert math.isfinite(s.failure_s) and 10.0 <= s.failure_s <= 20.5
+    # timed on the inputs' clock (the node publishes at once on the change): not on computed_at,
+    # which at 10x sim time carries ten times the node's wall-clock lag
     assert 0.0 <= s.detection_delay_s <= 1.0
+    assert math.isfinite(s.detection_publish_lag_s) and s.detection_publish_lag_s >= 0.0
+
+
+def test_shutdown_gives_no_invalid_advisory(demo_out: Path) -> None:
+    """Issue 10: the bridge's failure sample (running = false, fuel flow still 0.505 kg/s) was
+    a contradiction: an INVALID advisory at a real failure."""
+    from oei_advisor_msgs.msg import SpeedAdvisory
+    from rclpy.serialization import deserialize_message
+
+    from oei_advisor.bag.reader import read_bag
+
+    s = analyse(demo_out / "mission_bag")
+    bag = read_bag(demo_out / "mission_bag")
+    speeds = [deserialize_message(m.data, SpeedAdvisory)
+              for m in bag.topic_messages("/advisor/speed")]
+    t0 = min(m.log_time_ns for m in bag.messages) * 1e-9
+    around = [m for m in speeds if "running flag" in m.status.reason]
+    assert not around, [m.status.reason for m in around]
+    assert all(m.status.validity != m.status.INVALID for m in speeds
+               if m.header.stamp.sec > 0 and
+               abs(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 - t0) > 5.0), \
+        "an INVALID advisory in flight"
+    assert math.isfinite(s.failure_s)
+
+
+def test_range_leg_acceleration_does_not_move_the_perf_factor(demo_out: Path) -> None:
+    """Issue 10: the old steadiness test let a full-thrust acceleration drive the factor to its
+    1.6 clamp. After the switch to range the factor moves by at most 0.02."""
+    s = analyse(demo_out / "mission_bag")
+    assert math.isfinite(s.range_switch_s)
+    assert s.perf_factor_range_leg_change <= 0.02
 
 
 def test_turn_side_left_and_speed_converged(demo_out: Path) -> None:

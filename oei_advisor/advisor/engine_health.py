@@ -7,7 +7,7 @@ refuses to pick a configuration and says which engine and which signals disagree
 
 One exception is the shutdown itself. The FADEC drops the running flag at once, while the fuel
 flow it reports lags the valve by a sample or two (JSBSim's 737 shows 0.505 kg/s on the first
-stopped sample). A stopped engine whose fuel flow has not risen since its last sample, within
+stopped sample). A stopped engine whose fuel flow has not risen (beyond 1 % noise) since its last sample, within
 ``FUEL_DECAY_WINDOW_S`` of the flag dropping, is "out, fuel flow decaying": a consistent
 configuration, flagged as a transient so that its advice is DEGRADED and its fuel flow does not
 reach the perf factor.
@@ -26,6 +26,9 @@ from oei_advisor.perf.model import EngineOut
 N1_RUNNING_MIN = 0.30
 FUEL_FLOW_RUNNING_MIN_KGPS = 0.03
 FUEL_DECAY_WINDOW_S = 2.0
+# "has not risen", to within the flow meter's noise (JSBSim's last sample before the valve
+# closes reads 1e-5 kg/s above the one before it)
+FUEL_DECAY_NOISE_FRACTION = 0.01
 
 
 @dataclass(frozen=True)
@@ -73,7 +76,7 @@ def _decaying(e, stamp_s: float, memory: dict[int, EngineMemory]) -> bool:
         return False
     stopped_at = stamp_s if prev.running else prev.stopped_at_s
     return (math.isfinite(stopped_at) and 0.0 <= stamp_s - stopped_at <= FUEL_DECAY_WINDOW_S
-            and e.fuel_flow_kgps <= prev.fuel_flow_kgps)
+            and e.fuel_flow_kgps <= prev.fuel_flow_kgps * (1 + FUEL_DECAY_NOISE_FRACTION))
 
 
 def assess_engines(state: EngineStateInput, engine_count: int = 2,

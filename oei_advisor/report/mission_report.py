@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 from oei_advisor_msgs.msg import (
+    AdvisoryStatus,
     AirData,
     ControlSurfaces,
     EngineState,
@@ -24,6 +25,7 @@ from oei_advisor.nodes.conversions import stamp_to_s
 
 KT = 1852.0 / 3600.0
 SIDE_NAMES = {0: "LEFT", 1: "RIGHT", 2: "EITHER", 3: "NONE"}
+INVALID = AdvisoryStatus.INVALID
 
 
 def _series(bag: Bag, topic: str, cls: type) -> list:
@@ -65,7 +67,10 @@ class TurnRecord:
 class MissionSummary:
     duration_s: float
     failure_s: float = float("nan")
-    detection_delay_s: float = float("nan")
+    detection_delay_s: float = float("nan")       # input time: failure sample -> advisory inputs
+    detection_publish_lag_s: float = float("nan") # that advisory's computed_at - its inputs
+    range_switch_s: float = float("nan")
+    perf_factor_range_leg_change: float = float("nan")   # largest |change| after the switch
     advised_turn_side: str = ""
     windows: list[Window] = field(default_factory=list)
     turns: list[TurnRecord] = field(default_factory=list)
@@ -105,22 +110,34 @@ def analyse(bag_path: str | Path, endurance_window_s: tuple[float, float] | None
     down = next((e for e in eng if any(not s.running for s in e.engines)), None)
     if down is not None:
         summary.failure_s = ts(down)
+        # the first usable (not INVALID) one-engine advisory made from inputs at or after the
+        # failure sample; timed on the inputs' clock, with the node's publication lag apart
         seen = next((s for s in spd if s.operative_engine_count == 1 and
-                     stamp_to_s(s.computed_at) - t0 >= summary.failure_s - 1e-6), None)
+                     s.status.validity != INVALID and ts(s) >= summary.failure_s - 1e-6), None)
         if seen is not None:
-            summary.detection_delay_s = stamp_to_s(seen.computed_at) - t0 - summary.failure_s
+            summary.detection_delay_s = ts(seen) - summary.failure_s
+            summary.detection_publish_lag_s = stamp_to_s(seen.computed_at) - \
+                stamp_to_s(seen.header.stamp)
+    switch = next((s for s in spd if s.objective == 0 and s.operative_engine_count == 1 and
+                   s.status.validity != INVALID), None)
+    if switch is not None:
+        summary.range_switch_s = ts(switch)
+        leg = [s.perf_factor for s in spd if ts(s) >= ts(switch) and s.objective == 0]
+        summary.perf_factor_range_leg_change = max(abs(f - switch.perf_factor) for f in leg)
     oei_sides = [SIDE_NAMES[t.preferred_side] for t in turn
-                 if t.status.validity != 2 and t.preferred_side in (0, 1)]
+                 if t.status.validity != INVALID and t.preferred_side in (0, 1)]
     if oei_sides:
         summary.advised_turn_side = max(set(oei_sides), key=oei_sides.count)
-    summary.invalid_advisories = sum(1 for s in spd if s.status.validity == 2)
+    summary.invalid_advisories = sum(1 for s in spd if s.status.validity == INVALID)
     summary.perf_factor_final = spd[-1].perf_factor if spd else float("nan")
     # windows: the settled endurance leg before the first turn, and the end (range leg)
     roll = np.array([a.roll_rad for a in air])
     turning = np.abs(roll) > math.radians(10)
     first_turn = float(t_air[np.argmax(turning)]) if turning.any() else summary.duration_s
     if endurance_window_s is None and math.isfinite(summary.failure_s):
-        endurance_window_s = (summary.failure_s + 70.0, first_turn - 5.0)
+        end = min(first_turn, summary.range_switch_s) if math.isfinite(
+            summary.range_switch_s) else first_turn
+        endurance_window_s = (summary.failure_s + 70.0, end - 5.0)
     windows = []
     if endurance_window_s and endurance_window_s[1] > endurance_window_s[0]:
         windows.append(Window("endurance leg", *endurance_window_s))
@@ -129,8 +146,8 @@ def analyse(bag_path: str | Path, endurance_window_s: tuple[float, float] | None
         inside = lambda m, w=w: w.start_s <= ts(m) <= w.end_s  # noqa: E731
         a_w = [a for a in air if inside(a)]
         e_w = [e for e in eng if inside(e)]
-        s_w = [s for s in spd if inside(s) and s.status.validity != 2]
-        t_w = [t for t in trim if inside(t) and t.status.validity != 2]
+        s_w = [s for s in spd if inside(s) and s.status.validity != INVALID]
+        t_w = [t for t in trim if inside(t) and t.status.validity != INVALID]
         c_w = [c for c in ctl if inside(c)]
         w.flown_tas_mps = _mean([a.true_airspeed_mps for a in a_w])
         w.advised_tas_mps = _mean([s.target_tas_mps for s in s_w])
@@ -195,7 +212,8 @@ def analyse(bag_path: str | Path, endurance_window_s: tuple[float, float] | None
 def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
     rows = [("mission length", f"{s.duration_s:.0f} s sim time"),
             ("engine shut down at", f"{s.failure_s:.1f} s"),
-            ("advisor saw it after", f"{s.detection_delay_s:.2f} s (sim time)"),
+            ("advisor saw it after", f"{s.detection_delay_s:.2f} s of input time (published "
+                                     f"{s.detection_publish_lag_s:.2f} s later)"),
             ("advised turn side", s.advised_turn_side or "—"),
             ("perf factor at the end", f"{s.perf_factor_final:.3f}"),
             ("invalid advisories", str(s.invalid_advisories))]

@@ -1,0 +1,349 @@
+"""Bounded DDS fuzz of a live advisor node: malformed inputs between valid ones.
+
+    python tools/fuzz_advisor.py [--malformed 10000] [--seed 1] [--json] [--max-seconds 600]
+
+Starts ``oei-advisor-node`` with its default parameters plus ``publish_on_input:=true`` (one
+advisory per engine_state sample), and publishes over loopback DDS, in lock step:
+
+- a valid round: one good (air_data, engine_state) pair, stamped now, in a random but valid
+  one-engine-out cruise condition;
+- a malformed round: the same, with one to three rules of ``advisor/input_checks.py`` broken in
+  one or both messages (the mutators below). The malformed message is published first, so
+  every state the node can hold during the round contains it.
+
+Every advisory carries the (latest) stamp of the inputs it used; the tool maps stamps back to
+rounds. The malformed message is stamped 1 ms after its good partner, so an advisory computed
+from it carries its stamp, and one computed without it (the message dropped by the best-effort
+subscription, or overtaken by its partner) carries the partner's. An advisory with a malformed
+message's stamp that says VALID is a **VALID-on-invalid** (must be 0). A malformed stamp that
+is not ahead (zero, NaN, backwards) cannot be told from the advisory's stamp: those rounds are
+sent, but only the core's unit tests and test_advisor_node.py judge them. A node that exits is a **crash** (must be 0). After each malformed burst, valid rounds are
+sent until a VALID advisory comes back: the **recovery time** is measured from the first valid
+round's publication (must be <= 1 s). Exit status: 0 when all three hold.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+import rclpy  # noqa: E402
+from oei_advisor_msgs.msg import (  # noqa: E402
+    AdvisoryStatus,
+    AirData,
+    EngineState,
+    EngineStatus,
+    SpeedAdvisory,
+)
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+
+RECOVERY_LIMIT_S = 1.0
+ROUND_TIMEOUT_S = 2.0
+SENSOR = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE,
+                    durability=DurabilityPolicy.VOLATILE)
+LATCHED = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+FT = 0.3048
+
+
+def _set_stamp(msg, t: float) -> None:
+    sec = int(t)
+    msg.header.stamp.sec = sec
+    msg.header.stamp.nanosec = min(int(round((t - sec) * 1e9)), 999_999_999)
+
+
+def valid_pair(rng: random.Random, t: float) -> tuple[AirData, EngineState]:
+    a = AirData()
+    _set_stamp(a, t)
+    a.pressure_altitude_m = rng.uniform(2000.0, 4000.0)
+    a.mach = rng.uniform(0.38, 0.55)
+    a.roll_rad = rng.uniform(-0.05, 0.05)
+    a.vertical_speed_mps = rng.uniform(-0.5, 0.5)
+    for name in ("static_pressure_pa", "static_temperature_k", "density_kgpm3",
+                 "true_airspeed_mps", "calibrated_airspeed_mps", "angle_of_attack_rad",
+                 "sideslip_rad", "pitch_rad", "heading_rad"):
+        setattr(a, name, float("nan"))
+    e = EngineState()
+    _set_stamp(e, t)
+    e.gross_mass_kg = rng.uniform(50_000.0, 62_000.0)
+    e.fuel_mass_kg = rng.uniform(5_000.0, 10_000.0)
+    e.engines = [EngineStatus(index=0, side=EngineStatus.SIDE_LEFT, running=True,
+                              n1_fraction=0.85, fuel_flow_kgps=0.6, thrust_n=float("nan")),
+                 EngineStatus(index=1, side=EngineStatus.SIDE_RIGHT, running=False,
+                              n1_fraction=0.12, fuel_flow_kgps=0.0, thrust_n=float("nan"),
+                              windmilling=True)]
+    return a, e
+
+
+# -- mutators: each breaks one validity rule of one message; returns the topic it touched ----
+
+def _air(fn: Callable[[AirData], None]) -> Callable[[AirData, EngineState], str]:
+    def apply(a: AirData, _e: EngineState) -> str:
+        fn(a)
+        return "air_data"
+    apply.topic = "air_data"
+    return apply
+
+
+def _eng(fn: Callable[[EngineState], None]) -> Callable[[AirData, EngineState], str]:
+    def apply(_a: AirData, e: EngineState) -> str:
+        try:
+            fn(e)
+        except IndexError:          # another mutator removed that engine: malformed already
+            pass
+        return "engine_state"
+    apply.topic = "engine_state"
+    return apply
+
+
+def _field(name: str, value: float):
+    return lambda m: setattr(m, name, value)
+
+
+def _engine_field(i: int, name: str, value):
+    return lambda e: setattr(e.engines[i], name, value)
+
+
+def _shift(msg, seconds: float) -> None:
+    _set_stamp(msg, max(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9 + seconds, 0.0))
+
+
+def _stamp_mutators(kind):
+    return [
+        kind(lambda m: _shift(m, 10.0)), kind(lambda m: _shift(m, 3600.0)),
+        kind(lambda m: _shift(m, 1e6)), kind(lambda m: _shift(m, 2.0)),
+        kind(lambda m: setattr(m.header.stamp, "nanosec", 4294967295)),
+        kind(lambda m: (setattr(m.header.stamp, "sec", 0), setattr(m.header.stamp, "nanosec", 0))),
+        kind(lambda m: _shift(m, -5.0)), kind(lambda m: _shift(m, -1e5)),
+    ]
+
+
+NAN, INF = float("nan"), float("inf")
+MUTATORS: list[Callable[[AirData, EngineState], str]] = [
+    *(_air(_field("mach", v)) for v in (NAN, INF, -INF, 0.0, -0.4, 1e-6, 0.05, 0.96, 5.0, 1e300)),
+    *(_air(_field("pressure_altitude_m", v)) for v in (NAN, INF, -1e5, -400.0, 13_800.0, 1e300)),
+    *(_air(_field("roll_rad", v)) for v in (NAN, INF, 1e300, -1e300, 2.0, -1.6)),
+    *(_air(_field("vertical_speed_mps", v)) for v in (NAN, -INF, 1e300, -1e300, 150.0, -101.0)),
+    *_stamp_mutators(_air),
+    *(_eng(_field("gross_mass_kg", v)) for v in (NAN, INF, -1.0, 0.0, 10_000.0, 30_000.0,
+                                                 63_000.0, 80_000.0, 1e300)),
+    *(_eng(_field("fuel_mass_kg", v)) for v in (NAN, -1.0, -INF, 15_000.0, 1e300)),
+    _eng(lambda e: (setattr(e, "gross_mass_kg", 40_000.0), setattr(e, "fuel_mass_kg", 14_000.0))),
+    _eng(lambda e: setattr(e, "engines", [])),
+    _eng(lambda e: setattr(e, "engines", e.engines[:1])),
+    _eng(lambda e: setattr(e, "engines", [*e.engines, e.engines[0]])),
+    _eng(lambda e: (setattr(e.engines[1], "index", 0))),
+    _eng(lambda e: (setattr(e.engines[0], "index", 1))),
+    _eng(lambda e: (setattr(e.engines[0], "index", 5), setattr(e.engines[1], "index", 9))),
+    _eng(lambda e: (setattr(e.engines[0], "side", 1), setattr(e.engines[1], "side", 0))),
+    _eng(_engine_field(0, "side", 7)),
+    *(_eng(_engine_field(i, "n1_fraction", v)) for i in (0, 1)
+      for v in (NAN, INF, -0.1, 1.2, 1e9, 1e300)),
+    *(_eng(_engine_field(i, "fuel_flow_kgps", v)) for i in (0, 1)
+      for v in (NAN, -0.1, 1.7, 1e9, 1e300)),
+    *(_eng(_engine_field(i, "thrust_n", v)) for i in (0, 1) for v in (INF, 1e12, -1e6)),
+    _eng(lambda e: (setattr(e.engines[1], "running", True))),            # dead engine "running"
+    _eng(lambda e: (setattr(e.engines[0], "n1_fraction", 0.05),          # live engine: no N1
+                    setattr(e.engines[0], "fuel_flow_kgps", 0.0))),
+    _eng(lambda e: (setattr(e.engines[1], "fuel_flow_kgps", 0.6))),      # dead engine burning
+    _eng(lambda e: (setattr(e.engines[0], "running", False))),           # both out
+    *_stamp_mutators(_eng),
+]
+
+
+class Fuzzer:
+    def __init__(self, seed: int) -> None:
+        self.rng = random.Random(seed)
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node("advisor_fuzzer", context=self.context)
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.pub_air = self.node.create_publisher(AirData, "air_data", SENSOR)
+        self.pub_eng = self.node.create_publisher(EngineState, "engine_state", SENSOR)
+        self.received: list[SpeedAdvisory] = []
+        self.node.create_subscription(SpeedAdvisory, "advisor/speed", self.received.append,
+                                      LATCHED)
+        self.last_stamp = 0.0
+        self.round_of: dict[int, tuple[int, bool]] = {}   # stamp (µs) -> (round, malformed)
+        self.rounds = 0
+        self.malformed_inputs = 0
+        self.valid_on_invalid: list[str] = []
+        self.recoveries_s: list[float] = []
+        self.unrecovered = 0
+        self.unanswered = 0
+        self.mutations: dict[int, list[int]] = {}
+
+    def now(self) -> float:
+        t = max(time.time(), self.last_stamp + 0.002)
+        self.last_stamp = t
+        return t
+
+    def spin_until(self, predicate: Callable[[], bool], timeout_s: float) -> bool:
+        end = time.monotonic() + timeout_s
+        while time.monotonic() < end:
+            if predicate():
+                return True
+            self.executor.spin_once(timeout_sec=0.002)
+        return predicate()
+
+    @staticmethod
+    def _key(msg) -> int | None:
+        t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        return round(t * 1e6) if math.isfinite(t) else None
+
+    def _register(self, msgs, k: int, malformed: bool) -> None:
+        for m in msgs:
+            key = self._key(m)
+            if key is not None:
+                self.round_of.setdefault(key, (k, malformed))
+
+    def send_round(self, malformed: bool) -> bool:
+        """Publish one round; True when the advisory it triggered came back."""
+        k = self.rounds
+        self.rounds += 1
+        t = self.now()
+        a, e = valid_pair(self.rng, t)
+        first, second = self.pub_air, self.pub_eng
+        first_msg, second_msg = a, e
+        if malformed:
+            # the malformed message is stamped 1 ms after its good partner: a state that holds
+            # it carries its stamp, a state without it (dropped, or overtaken by the partner)
+            # carries the partner's, which is not counted as malformed
+            chosen = self.rng.sample(range(len(MUTATORS)), self.rng.choice((1, 1, 2, 3)))
+            self.mutations[k] = chosen
+            bad_air = any(MUTATORS[i].topic == "air_data" for i in chosen)
+            bad_eng = any(MUTATORS[i].topic == "engine_state" for i in chosen)
+            for msg, bad in ((a, bad_air), (e, bad_eng)):
+                if bad and not (bad_air and bad_eng):
+                    _set_stamp(msg, t + 0.001)
+            self.last_stamp = t + 0.001
+            for i in chosen:
+                MUTATORS[i](a, e)
+            self.malformed_inputs += int(bad_air) + int(bad_eng)
+            self._register([m for m, bad in ((a, bad_air), (e, bad_eng)) if bad], k, True)
+            self._register([m for m, bad in ((a, bad_air), (e, bad_eng)) if not bad], k, False)
+            if bad_eng and not bad_air:
+                first, second, first_msg, second_msg = self.pub_eng, self.pub_air, e, a
+        else:
+            self._register((a, e), k, False)
+        n = len(self.received)
+        first.publish(first_msg)
+        self.executor.spin_once(timeout_sec=0.0005)
+        second.publish(second_msg)
+        return self.spin_until(lambda: len(self.received) > n, ROUND_TIMEOUT_S)
+
+    def judge(self) -> bool:
+        """Attribute the advisories received so far; return True if the newest is VALID."""
+        for s in self.received:
+            key = self._key(s)
+            k, malformed = self.round_of.get(key, (-1, False)) if key is not None else (-1, False)
+            if malformed and s.status.validity == AdvisoryStatus.VALID:
+                self.valid_on_invalid.append(f"round {k}, mutators {self.mutations.get(k)}: "
+                                             f"{s.status.reason or 'VALID'}")
+        last = self.received[-1] if self.received else None
+        self.received.clear()
+        return last is not None and last.status.validity == AdvisoryStatus.VALID
+
+    def recover(self) -> None:
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 3 * RECOVERY_LIMIT_S:
+            if not self.send_round(malformed=False):
+                self.unanswered += 1
+            if self.judge():
+                self.recoveries_s.append(time.monotonic() - t0)
+                return
+        self.unrecovered += 1
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def start_node() -> subprocess.Popen:
+    exe = Path(sys.executable).parent / "oei-advisor-node"
+    return subprocess.Popen([str(exe), "--ros-args", "-p", "publish_on_input:=true"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def run(malformed_target: int, seed: int, max_seconds: float) -> dict:
+    proc = start_node()
+    fz = Fuzzer(seed)
+    started = time.monotonic()
+    try:
+        warm = fz.spin_until(lambda: (fz.send_round(False) and fz.judge()), 60.0)
+        if not warm:
+            raise RuntimeError("the advisor node never gave a VALID advisory")
+        while fz.malformed_inputs < malformed_target and time.monotonic() - started < max_seconds:
+            for _ in range(fz.rng.randint(1, 5)):
+                if not fz.send_round(malformed=True):
+                    fz.unanswered += 1
+                fz.judge()
+            fz.recover()
+            if proc.poll() is not None:
+                break
+        crashed = proc.poll() is not None
+    finally:
+        fz.close()
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+            try:
+                proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+    rec = sorted(fz.recoveries_s)
+    return {
+        "malformed_inputs": fz.malformed_inputs, "rounds": fz.rounds,
+        "valid_on_invalid": len(fz.valid_on_invalid),
+        "valid_on_invalid_examples": fz.valid_on_invalid[:5],
+        "crashes": int(crashed), "node_exit_code": proc.returncode,
+        "recovery_max_s": rec[-1] if rec else None,
+        "recovery_p99_s": rec[min(len(rec) - 1, int(0.99 * len(rec)))] if rec else None,
+        "recovery_median_s": rec[len(rec) // 2] if rec else None,
+        "unrecovered_bursts": fz.unrecovered, "rounds_without_reply": fz.unanswered,
+        "wall_s": time.monotonic() - started,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description="Fuzz a live advisor node over loopback DDS with "
+                                "malformed inputs between valid ones, and count what it says.")
+    p.add_argument("--malformed", type=int, default=10_000,
+                   help="malformed input messages to send (default: %(default)s)")
+    p.add_argument("--seed", type=int, default=1, help="random seed (default: %(default)s)")
+    p.add_argument("--max-seconds", type=float, default=900.0,
+                   help="stop sending after this long (default: %(default)s)")
+    p.add_argument("--json", action="store_true", help="print the figures as JSON")
+    args = p.parse_args(argv)
+    r = run(args.malformed, args.seed, args.max_seconds)
+    ok = (r["valid_on_invalid"] == 0 and r["crashes"] == 0 and r["unrecovered_bursts"] == 0
+          and r["recovery_max_s"] is not None and r["recovery_max_s"] <= RECOVERY_LIMIT_S
+          and r["malformed_inputs"] >= args.malformed)
+    if args.json:
+        print(json.dumps(r, indent=1))
+    else:
+        print(f"fuzz_advisor: {r['malformed_inputs']} malformed inputs in {r['rounds']} rounds "
+              f"({r['wall_s']:.0f} s): VALID-on-invalid {r['valid_on_invalid']}, crashes "
+              f"{r['crashes']}, recovery max {r['recovery_max_s']:.3f} s (median "
+              f"{r['recovery_median_s']:.3f} s), unrecovered bursts {r['unrecovered_bursts']}, "
+              f"rounds without a reply {r['rounds_without_reply']}")
+        for ex in r["valid_on_invalid_examples"]:
+            print(f"  VALID on invalid: {ex}")
+    print("verdict: " + ("PASS" if ok else "FAIL"))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
