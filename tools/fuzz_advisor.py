@@ -17,14 +17,16 @@ from it carries its stamp, and one computed without it (the message dropped by t
 subscription, or overtaken by its partner) carries the partner's. An advisory with a malformed
 message's stamp that says VALID is a **VALID-on-invalid** (must be 0). A malformed stamp that
 is not ahead (zero, NaN, backwards) cannot be told from the advisory's stamp: those rounds are
-sent, but only the core's unit tests and test_advisor_node.py judge them. A node that exits is a **crash** (must be 0). After each malformed burst, valid rounds are
-sent until a VALID advisory comes back: the **recovery time** is measured from the first valid
-round's publication (must be <= 1 s). Exit status: 0 when all three hold.
+sent, but only the core's unit tests and test_advisor_node.py judge them. A node that exits
+is a **crash** (must be 0). After each malformed burst, valid rounds are sent until a VALID
+advisory comes back: the **recovery time** is measured from the first valid round's
+publication (must be <= 1 s). Exit status: 0 when all three hold.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -38,15 +40,15 @@ from pathlib import Path
 
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
-import rclpy  # noqa: E402
-from oei_advisor_msgs.msg import (  # noqa: E402
+import rclpy
+from oei_advisor_msgs.msg import (
     AdvisoryStatus,
     AirData,
     EngineState,
     EngineStatus,
     SpeedAdvisory,
 )
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 RECOVERY_LIMIT_S = 1.0
 ROUND_TIMEOUT_S = 2.0
@@ -60,7 +62,7 @@ FT = 0.3048
 def _set_stamp(msg, t: float) -> None:
     sec = int(t)
     msg.header.stamp.sec = sec
-    msg.header.stamp.nanosec = min(int(round((t - sec) * 1e9)), 999_999_999)
+    msg.header.stamp.nanosec = min(round((t - sec) * 1e9), 999_999_999)
 
 
 def valid_pair(rng: random.Random, t: float) -> tuple[AirData, EngineState]:
@@ -98,10 +100,8 @@ def _air(fn: Callable[[AirData], None]) -> Callable[[AirData, EngineState], str]
 
 def _eng(fn: Callable[[EngineState], None]) -> Callable[[AirData, EngineState], str]:
     def apply(_a: AirData, e: EngineState) -> str:
-        try:
+        with contextlib.suppress(IndexError):   # another mutator removed that engine
             fn(e)
-        except IndexError:          # another mutator removed that engine: malformed already
-            pass
         return "engine_state"
     apply.topic = "engine_state"
     return apply
@@ -256,9 +256,9 @@ class Fuzzer:
         self.received.clear()
         return last is not None and last.status.validity == AdvisoryStatus.VALID
 
-    def recover(self) -> None:
+    def recover(self, limit_s: float) -> None:
         t0 = time.monotonic()
-        while time.monotonic() - t0 < 3 * RECOVERY_LIMIT_S:
+        while time.monotonic() - t0 < 3 * limit_s:
             if not self.send_round(malformed=False):
                 self.unanswered += 1
             if self.judge():
@@ -278,7 +278,8 @@ def start_node() -> subprocess.Popen:
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
-def run(malformed_target: int, seed: int, max_seconds: float) -> dict:
+def run(malformed_target: int, seed: int, max_seconds: float,
+        recovery_limit_s: float = RECOVERY_LIMIT_S) -> dict:
     proc = start_node()
     fz = Fuzzer(seed)
     started = time.monotonic()
@@ -291,7 +292,7 @@ def run(malformed_target: int, seed: int, max_seconds: float) -> dict:
                 if not fz.send_round(malformed=True):
                     fz.unanswered += 1
                 fz.judge()
-            fz.recover()
+            fz.recover(recovery_limit_s)
             if proc.poll() is not None:
                 break
         crashed = proc.poll() is not None
@@ -325,11 +326,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=1, help="random seed (default: %(default)s)")
     p.add_argument("--max-seconds", type=float, default=900.0,
                    help="stop sending after this long (default: %(default)s)")
+    p.add_argument("--recovery-limit-s", type=float, default=RECOVERY_LIMIT_S,
+                   help="the longest acceptable recovery (default: %(default)s)")
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     args = p.parse_args(argv)
-    r = run(args.malformed, args.seed, args.max_seconds)
+    r = run(args.malformed, args.seed, args.max_seconds, args.recovery_limit_s)
     ok = (r["valid_on_invalid"] == 0 and r["crashes"] == 0 and r["unrecovered_bursts"] == 0
-          and r["recovery_max_s"] is not None and r["recovery_max_s"] <= RECOVERY_LIMIT_S
+          and r["recovery_max_s"] is not None and r["recovery_max_s"] <= args.recovery_limit_s
           and r["malformed_inputs"] >= args.malformed)
     if args.json:
         print(json.dumps(r, indent=1))

@@ -7,10 +7,10 @@ refuses to pick a configuration and says which engine and which signals disagree
 
 One exception is the shutdown itself. The FADEC drops the running flag at once, while the fuel
 flow it reports lags the valve by a sample or two (JSBSim's 737 shows 0.505 kg/s on the first
-stopped sample). A stopped engine whose fuel flow has not risen (beyond 1 % noise) since its last sample, within
-``FUEL_DECAY_WINDOW_S`` of the flag dropping, is "out, fuel flow decaying": a consistent
-configuration, flagged as a transient so that its advice is DEGRADED and its fuel flow does not
-reach the perf factor.
+stopped sample). A stopped engine whose fuel flow has not risen (beyond 1 % noise) since its
+last sample, within ``FUEL_DECAY_WINDOW_S`` of the flag dropping, is "out, fuel flow
+decaying": a consistent configuration, flagged as a transient so that its advice is DEGRADED
+and its fuel flow does not reach the perf factor.
 """
 
 from __future__ import annotations

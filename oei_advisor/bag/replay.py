@@ -144,25 +144,27 @@ def replay(bag: Bag, config: AdvisorConfig | None = None, variant: str = "correc
         stamp = stamp_to_s(rec.header.stamp)
         now = stamp_to_s(rec.computed_at)
         while fed < len(inputs) and inputs[fed][0] <= stamp + 1e-9:
+            # the node's clock at arrival is not recorded: the recorder's (its log time) stands
+            # in for it where the stamp is ahead of it (a future stamp), and the stamp itself
+            # otherwise (the recorder's own lag is not the node's)
             sample = inputs[fed][3]
+            received_s = min(inputs[fed][2] * 1e-9, sample.stamp_s)
             if inputs[fed][1] == 0:
-                advisor.update_air_data(sample)
+                advisor.update_air_data(sample, received_s=received_s)
             else:
-                advisor.update_engine_state(sample)
+                advisor.update_engine_state(sample, received_s=received_s)
             fed += 1
         history.append(rec.perf_factor)
         if (stamp < first_input_s - 1e-9 and rec.status.validity != 2) or \
-                "waiting for" in rec.status.reason:
-            result.skipped += 1          # made from inputs the recording does not hold
+                "waiting for" in rec.status.reason or "/clock" in rec.status.reason:
+            result.skipped += 1          # made from inputs (or a clock) the recording lacks
             continue
         advisor.reconfigure(objective=Objective(rec.objective), schedule=Schedule(rec.schedule))
         # The perf factor integrates the whole input history, which the recorder and the node
         # see in slightly different orders; it is checked on its own (±0.02), and the physics
         # is checked with the factor the node used.
         estimated = advisor.perf.factor
-        advisor.perf.mode, advisor.perf.fixed_value = "fixed", rec.perf_factor
-        out = advisor.compute(now)
-        advisor.perf.mode = "estimate"
+        out = advisor.compute(now, perf_factor_override=rec.perf_factor)
         speed, trim, turn = advisories_to_msgs(out)
         t_ns = round(now * 1e9)
         result.lines.append(_line(t_ns, speed, trim, turn, estimated))
