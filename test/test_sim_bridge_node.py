@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import subprocess
 import time
 from pathlib import Path
@@ -87,3 +88,24 @@ def test_bad_scenario_is_a_clear_error(tmp_path: Path) -> None:
                          capture_output=True, text=True, timeout=60)
     assert out.returncode == 2
     assert "exactly one of" in out.stderr
+
+
+def test_clock_published_at_real_time_too() -> None:
+    """Issue 10: the bridge published /clock only when rtf != 1, so sim_demo.launch.py at its
+    default rtf:=1.0 left its use_sim_time advisor with no clock at all."""
+    proc = start_process("oei-sim-bridge", "-p", "real_time_factor:=1.0",
+                         "-p", "duration_s:=30.0")
+    h = Harness()
+    clock: list[Clock] = []
+    engines: list[EngineState] = []
+    h.node.create_subscription(Clock, "/clock", clock.append, 10)
+    h.node.create_subscription(EngineState, "engine_state", engines.append, SENSOR)
+    try:
+        assert h.spin_until(lambda: len(clock) > 10 and len(engines) > 10, 30.0)
+        ticks = [stamp_to_s(c.clock) for c in clock]
+        assert all(b >= a for a, b in itertools.pairwise(ticks))
+        # the clock and the inputs share one time base
+        assert abs(stamp_to_s(engines[-1].header.stamp) - ticks[-1]) < 1.0
+    finally:
+        h.close()
+        stop_process(proc)

@@ -20,7 +20,8 @@ BAGS = {
     "oei_loiter": "a deliberate shutdown for loiter: endurance speed, left and right turns, "
                   "objective switched to range",
     "bad_data": "a bad-data segment: NaN Mach, a dropout, a frozen air-data sensor, an "
-                "impossible mass, contradictory engine signals",
+                "impossible mass, contradictory engine signals, air data stamped 30 s ahead, "
+                "a gross mass below the empty mass",
 }
 PUBLISH_RATE_HZ = 20.0          # keeps each bag under 5 MB
 

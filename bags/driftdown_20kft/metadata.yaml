@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 239450000047
+    nanoseconds: 239500000000
   starting_time:
-    nanoseconds_since_epoch: 1797079789362898350
-  message_count: 15336
+    nanoseconds_since_epoch: 1797211385587537289
+  message_count: 15344
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 242
+    message_count: 243
   - topic_metadata:
       name: /advisor/turn
       type: oei_advisor_msgs/msg/TurnAdvisory
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 242
+    message_count: 243
   - topic_metadata:
       name: /air_data
       type: oei_advisor_msgs/msg/AirData
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 4790
+    message_count: 4792
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -138,7 +138,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 4789
+    message_count: 4791
   - topic_metadata:
       name: /sim/control_surfaces
       type: oei_advisor_msgs/msg/ControlSurfaces
@@ -160,7 +160,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 4789
+    message_count: 4791
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -168,9 +168,9 @@ rosbag2_bagfile_information:
   files:
   - path: driftdown_20kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797079789362898350
+      nanoseconds_since_epoch: 1797211385587537289
     duration:
-      nanoseconds: 239450000047
-    message_count: 15336
+      nanoseconds: 239500000000
+    message_count: 15344
   custom_data: {}
   ros_distro: jazzy

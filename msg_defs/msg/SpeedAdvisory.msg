@@ -9,6 +9,8 @@ uint8 SCHEDULE_CONSTANT_ALTITUDE_CONSTANT_LIFT=2    # Eq. 30/31
 
 std_msgs/Header header            # stamp = stamp of the inputs used
 builtin_interfaces/Time computed_at   # the advisor's clock when it computed this advisory
+builtin_interfaces/Time air_data_stamp      # stamp of the air_data sample used (0: none)
+builtin_interfaces/Time engine_state_stamp  # stamp of the engine_state sample used (0: none)
 AdvisoryStatus status
 
 uint8 objective

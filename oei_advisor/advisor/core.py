@@ -132,6 +132,8 @@ class Advisories:
     turn: TurnAdvice
     diagnostics: tuple[DiagnosticEntry, ...]
     engine_out: EngineOut | None
+    air_data_stamp_s: float = float("nan")        # the inputs used (NaN: none)
+    engine_state_stamp_s: float = float("nan")
 
 
 @dataclass
@@ -243,11 +245,16 @@ class Advisor:
         clock cannot be trusted (why, in words): INVALID. ``perf_factor_override``: use this
         factor instead of the estimator's (offline replay of what a node used)."""
         try:
-            return self._compute(now_s, clock_problem, perf_factor_override)
+            result = self._compute(now_s, clock_problem, perf_factor_override)
         except Exception as exc:      # the safety boundary: a failure must be loud
             stamp = now_s if math.isfinite(now_s) else 0.0
             reason = f"advisor core failed: {type(exc).__name__}: {exc}"
-            return self._invalid(now_s, stamp, reason, (), (), None)
+            result = self._invalid(now_s, stamp, reason, (), (), None)
+        nan = float("nan")
+        return replace(result,
+                       air_data_stamp_s=self._air.latest.stamp_s if self._air.latest else nan,
+                       engine_state_stamp_s=self._engines.latest.stamp_s
+                       if self._engines.latest else nan)
 
     def _stamp(self, now_s: float) -> float:
         samples = (self._air.latest, self._engines.latest)

@@ -338,6 +338,40 @@ def _variant(name: str, raw: dict[str, Any]) -> Variant:
     return variant
 
 
+MAX_AIRCRAFT_FILE_BYTES = 1_000_000
+
+
+def _read_text(path: str | Path) -> str:
+    """The file's text, refusing what is not a plain, small text file."""
+    p = Path(path)
+    if not p.exists():
+        raise AircraftDataError(f"{p}: no such file")
+    if not p.is_file():
+        raise AircraftDataError(f"{p}: not a regular file")
+    if p.stat().st_size > MAX_AIRCRAFT_FILE_BYTES:
+        raise AircraftDataError(f"{p}: larger than {MAX_AIRCRAFT_FILE_BYTES} bytes")
+    try:
+        return p.read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise AircraftDataError(f"{p}: cannot be read: {type(exc).__name__}") from None
+
+
+def _section(raw: dict[str, Any], *keys: str) -> Any:
+    """raw[k0][k1]... with a one-line error naming the path when a level is not a mapping."""
+    node: Any = raw
+    where = ""
+    for key in keys:
+        if not isinstance(node, dict):
+            raise AircraftDataError(f"{where or 'top level'}: expected a mapping, got "
+                                    f"{type(node).__name__}")
+        if key not in node:
+            missing = ".".join(keys[:keys.index(key) + 1])
+            raise AircraftDataError(f"missing section or key {missing!r}")
+        node = node[key]
+        where = f"{where}.{key}" if where else key
+    return node
+
+
 def load_aircraft(path: str | Path | None = None) -> Aircraft:
     """Load and validate an aircraft file (default: the bundled B737-300)."""
     if path is None:
@@ -345,36 +379,43 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
         source = DEFAULT_AIRCRAFT
     else:
         source = str(path)
-        text = Path(path).read_text()
+        text = _read_text(path)
     try:
         raw = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise AircraftDataError(f"{source}: not valid YAML: {exc}") from exc
+    except (yaml.YAMLError, RecursionError) as exc:
+        raise AircraftDataError(f"{source}: not valid YAML: {type(exc).__name__}") from None
     if not isinstance(raw, dict):
         raise AircraftDataError(f"{source}: top level must be a mapping")
     try:
-        geo = raw["geometry"]
-        geometry = Geometry(
-            wing=_build(Surface, geo["wing"], "geometry.wing"),
-            horizontal_tail=_build(Surface, geo["horizontal_tail"], "geometry.horizontal_tail"),
-            vertical_tail=_build(Surface, geo["vertical_tail"], "geometry.vertical_tail"),
-            fuselage=_build(Fuselage, geo["fuselage"], "geometry.fuselage"),
-            ailerons=_build(Ailerons, geo["ailerons"], "geometry.ailerons"),
-        )
+        geometry = Geometry(**{name: _build(cls, _section(raw, "geometry", name),
+                                            f"geometry.{name}")
+                               for name, cls in (("wing", Surface), ("horizontal_tail", Surface),
+                                                 ("vertical_tail", Surface),
+                                                 ("fuselage", Fuselage),
+                                                 ("ailerons", Ailerons))})
+        variants = _section(raw, "variants")
+        if not isinstance(variants, dict) or not variants:
+            raise AircraftDataError("variants: expected a mapping of variant names")
+        propulsion = _section(raw, "propulsion")
+        if not isinstance(propulsion, dict):
+            raise AircraftDataError("propulsion: expected a mapping")
         aircraft = Aircraft(
-            name=str(raw["name"]),
+            name=str(_section(raw, "name")),
             engine=str(raw.get("engine", "")),
             geometry=geometry,
-            mass=_build(MassData, raw["mass"], "mass"),
-            aero=_build(Aerodynamics, raw["aerodynamics"], "aerodynamics"),
-            propulsion=_propulsion(raw["propulsion"]),
-            limits=_build(ControlLimits, raw["control_limits"], "control_limits"),
-            variants={n: _variant(n, v) for n, v in raw["variants"].items()},
-            speed_limits=_build(SpeedLimits, raw["speed_limits"], "speed_limits"),
+            mass=_build(MassData, _section(raw, "mass"), "mass"),
+            aero=_build(Aerodynamics, _section(raw, "aerodynamics"), "aerodynamics"),
+            propulsion=_propulsion(propulsion),
+            limits=_build(ControlLimits, _section(raw, "control_limits"), "control_limits"),
+            variants={str(n): _variant(str(n), v) for n, v in variants.items()},
+            speed_limits=_build(SpeedLimits, _section(raw, "speed_limits"), "speed_limits"),
             source=source,
         )
-    except KeyError as exc:
-        raise AircraftDataError(f"{source}: missing section or key {exc}") from exc
+    except AircraftDataError as exc:
+        raise AircraftDataError(f"{source}: {exc}") from None
+    except (KeyError, TypeError, ValueError) as exc:
+        raise AircraftDataError(f"{source}: malformed data: {type(exc).__name__}: "
+                                f"{exc}") from None
     m = aircraft.mass
     if not m.max_zero_fuel_kg < m.max_takeoff_kg:
         raise AircraftDataError("mass: max zero-fuel mass must be below max take-off mass")

@@ -13,7 +13,14 @@ import json
 import math
 from dataclasses import dataclass, field
 
-from oei_advisor_msgs.msg import AirData, EngineState, SpeedAdvisory, TrimAdvisory, TurnAdvisory
+from oei_advisor_msgs.msg import (
+    AdvisoryStatus,
+    AirData,
+    EngineState,
+    SpeedAdvisory,
+    TrimAdvisory,
+    TurnAdvisory,
+)
 from rclpy.serialization import deserialize_message
 
 from oei_advisor.advisor.core import Advisor, AdvisorConfig
@@ -26,6 +33,7 @@ from oei_advisor.nodes.conversions import (
 )
 from oei_advisor.perf.cruise import Objective, Schedule
 
+INVALID = AdvisoryStatus.INVALID
 # (field, absolute tolerance, relative tolerance); NaN must match NaN
 SPEED_TOLERANCES = (
     ("status.validity", 0, 0), ("objective", 0, 0), ("operative_engine_count", 0, 0),
@@ -101,27 +109,70 @@ def _line(t_ns: int, speed: SpeedAdvisory, trim: TrimAdvisory, turn: TurnAdvisor
     }, sort_keys=True)
 
 
+@dataclass
+class _Feed:
+    """One input topic's samples in arrival (log-time) order, and how far they are fed."""
+
+    samples: list[tuple[int, float, object]] = field(default_factory=list)  # (log ns, stamp, x)
+    next: int = 0
+
+    def target(self, used_s: float) -> int:
+        """Index just past the sample the node used (stamped ``used_s``): the first one with
+        that stamp from here on; else the last one stamped at or before it; else none."""
+        if not used_s > 0:
+            return self.next
+        key = round(used_s * 1e6)
+        for i in range(self.next, len(self.samples)):
+            if round(self.samples[i][1] * 1e6) == key:
+                return i + 1
+        i = self.next
+        while i < len(self.samples) and self.samples[i][1] <= used_s + 1e-9:
+            i += 1
+        return i
+
+
+def _feed(advisor: Advisor, air: _Feed, eng: _Feed, air_used_s: float, eng_used_s: float
+          ) -> None:
+    """Feed both topics, interleaved by log time, up to the samples the node had used."""
+    air_end, eng_end = air.target(air_used_s), eng.target(eng_used_s)
+    while air.next < air_end or eng.next < eng_end:
+        take_air = eng.next >= eng_end or (
+            air.next < air_end and air.samples[air.next][0] <= eng.samples[eng.next][0])
+        feed = air if take_air else eng
+        log_ns, stamp, sample = feed.samples[feed.next]
+        feed.next += 1
+        # the node's clock at arrival is not recorded: the recorder's (its log time) stands
+        # in for it where the stamp is ahead of it (a future stamp), and the stamp itself
+        # otherwise (the recorder's own lag is not the node's)
+        received_s = min(log_ns * 1e-9, stamp)
+        if take_air:
+            advisor.update_air_data(sample, received_s=received_s)
+        else:
+            advisor.update_engine_state(sample, received_s=received_s)
+
+
 def replay(bag: Bag, config: AdvisorConfig | None = None, variant: str = "corrected",
            namespace: str = "") -> ReplayResult:
     """Re-run the advisor core on the bag's inputs at the moments the node computed.
 
-    Inputs are fed in the order of their header stamps, each advisory is recomputed after
-    every input stamped at or before the advisory's own stamp (the inputs it used), at the
-    node's ``computed_at`` time: the recorder's receive order and lag do not matter.
+    Each recorded advisory names the air_data and engine_state samples it was made from (their
+    stamps): the inputs are fed in arrival order up to exactly those, and the advisory is
+    recomputed at the node's ``computed_at`` time. The recorder's receive order and lag, the
+    node's dropped samples and odd (future, repeated) stamps do not matter.
     """
     advisor = Advisor(config or AdvisorConfig(), variant=variant)
     ns = namespace.rstrip("/")
     speed_topic, trim_topic, turn_topic = (f"{ns}/advisor/speed", f"{ns}/advisor/trim",
                                            f"{ns}/advisor/turn")
-    inputs = []
+    air_feed, eng_feed = _Feed(), _Feed()
     for m in bag.messages:
         if m.topic == f"{ns}/air_data":
             a = air_data_from_msg(deserialize_message(m.data, AirData))
-            inputs.append((a.stamp_s, 0, m.log_time_ns, a))
+            air_feed.samples.append((m.log_time_ns, a.stamp_s, a))
         elif m.topic == f"{ns}/engine_state":
             e = engine_state_from_msg(deserialize_message(m.data, EngineState))
-            inputs.append((e.stamp_s, 1, m.log_time_ns, e))
-    inputs.sort(key=lambda x: (x[0], x[1], x[2]))
+            eng_feed.samples.append((m.log_time_ns, e.stamp_s, e))
+    first_input_s = min((x[1] for x in air_feed.samples + eng_feed.samples), default=math.inf)
     # trim and turn advisories are published with the speed one, with the same stamp; the
     # k-th of a stamp pairs with the k-th speed advisory of that stamp
     trims: dict[int, list[TrimAdvisory]] = {}
@@ -138,24 +189,13 @@ def replay(bag: Bag, config: AdvisorConfig | None = None, variant: str = "correc
     result = ReplayResult()
     history: list[float] = []
     replayed_history: list[tuple[float, float, float]] = []
-    fed = 0
-    first_input_s = inputs[0][0] if inputs else float("inf")
     for rec in speeds:
         stamp = stamp_to_s(rec.header.stamp)
         now = stamp_to_s(rec.computed_at)
-        while fed < len(inputs) and inputs[fed][0] <= stamp + 1e-9:
-            # the node's clock at arrival is not recorded: the recorder's (its log time) stands
-            # in for it where the stamp is ahead of it (a future stamp), and the stamp itself
-            # otherwise (the recorder's own lag is not the node's)
-            sample = inputs[fed][3]
-            received_s = min(inputs[fed][2] * 1e-9, sample.stamp_s)
-            if inputs[fed][1] == 0:
-                advisor.update_air_data(sample, received_s=received_s)
-            else:
-                advisor.update_engine_state(sample, received_s=received_s)
-            fed += 1
+        _feed(advisor, air_feed, eng_feed, stamp_to_s(rec.air_data_stamp),
+              stamp_to_s(rec.engine_state_stamp))
         history.append(rec.perf_factor)
-        if (stamp < first_input_s - 1e-9 and rec.status.validity != 2) or \
+        if (stamp < first_input_s - 1e-9 and rec.status.validity != INVALID) or \
                 "waiting for" in rec.status.reason or "/clock" in rec.status.reason:
             result.skipped += 1          # made from inputs (or a clock) the recording lacks
             continue
@@ -178,10 +218,10 @@ def replay(bag: Bag, config: AdvisorConfig | None = None, variant: str = "correc
         rec_turn = turns.get(key, [])[k:k + 1]
         # a latched snapshot taken as the recorder joined can hold the speed advisory of one
         # cycle and the trim/turn of the next: only pair advisories of the same validity
-        valid = rec.status.validity != 2
-        if rec_trim and valid and rec_trim[0].status.validity != 2:
+        valid = rec.status.validity != INVALID
+        if rec_trim and valid and rec_trim[0].status.validity != INVALID:
             checks.append((trim_topic, rec_trim[0], trim, TRIM_TOLERANCES))
-        if rec_turn and valid and rec_turn[0].status.validity != 2:
+        if rec_turn and valid and rec_turn[0].status.validity != INVALID:
             checks.append((turn_topic, rec_turn[0], turn, TURN_TOLERANCES))
         for topic, a, b, tolerances in checks:
             for name, abs_tol, rel_tol in tolerances:

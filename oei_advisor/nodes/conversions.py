@@ -194,6 +194,8 @@ def advisories_to_msgs(a: Advisories, frame_id: str = "base_link"
                        ) -> tuple[SpeedAdvisory, TrimAdvisory, TurnAdvisory]:
     speed = speed_to_msg(a.speed, frame_id)
     speed.computed_at = s_to_stamp(a.computed_at_s)
+    speed.air_data_stamp = s_to_stamp(a.air_data_stamp_s)
+    speed.engine_state_stamp = s_to_stamp(a.engine_state_stamp_s)
     return speed, trim_to_msg(a.trim, frame_id), turn_to_msg(a.turn, frame_id)
 
 

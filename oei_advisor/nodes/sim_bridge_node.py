@@ -51,6 +51,7 @@ LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 SIDES = (EngineStatus.SIDE_LEFT, EngineStatus.SIDE_RIGHT)
 SPIN_EVERY_PUBLISHES = 5
+FUTURE_STAMP_FAULT_S = 30.0
 
 def _range(lo: float, hi: float) -> dict:
     return {"floating_point_range": [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]}
@@ -204,6 +205,8 @@ class SimBridgeNode(Node):
         air = air_data_to_msg(s, stamp_s=self.stamp())
         if self._fault("nan_mach"):
             air.mach = float("nan")
+        if self._fault("future_stamp"):                    # a sensor with a bad clock
+            air.header.stamp = s_to_stamp(self.stamp() + FUTURE_STAMP_FAULT_S)
         if self._fault("stale_air_data"):
             self.frozen_air = self.frozen_air or air       # the sensor repeats an old sample
             air = self.frozen_air
@@ -221,6 +224,8 @@ class SimBridgeNode(Node):
         eng.gross_mass_kg = s.gross_mass_kg
         if self._fault("inf_mass"):
             eng.gross_mass_kg = float("inf")
+        if self._fault("mass_below_empty"):                # a mass-estimate glitch
+            eng.gross_mass_kg = 10_000.0
         if self._fault("engine_contradiction"):
             eng.engines[1].running = not eng.engines[1].running
         if not self._fault("dropout"):
