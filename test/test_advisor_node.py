@@ -172,8 +172,9 @@ def test_engine_change_publishes_at_once() -> None:
         assert r.feed_until(lambda: bool(r.speed), 30.0, eng_kw={"out": "none"})
         assert r.speed[-1].operative_engine_count == 2
         t = r.feed(eng_kw={"out": "right"})
+        # well inside the 10 s timer period: the callback published it, not the timer
         assert r.h.spin_until(lambda: r.latest_after(t) is not None and
-                              r.latest_after(t).operative_engine_count == 1, 3.0)
+                              r.latest_after(t).operative_engine_count == 1, 8.0)
     finally:
         assert r.close() == 0
 

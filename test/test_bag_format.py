@@ -164,3 +164,101 @@ def test_qos_round_trip() -> None:
     text = "- {history: 3, depth: 0, reliability: 1, durability: 1}"   # older integer form
     assert parse_profiles(text)[0].latched
     assert deserialize_message(serialize_message(AirData(mach=0.3)), AirData).mach == 0.3
+
+
+# -- issue 12: bag tools with exit codes that mean something ---------------------------------
+
+def _damaged(tmp_path: Path, damage: str) -> Path:
+    bag = tmp_path / "d"
+    write_sample(bag)
+    f = bag / "d_0.mcap"
+    data = f.read_bytes()
+    if damage == "truncated":
+        f.write_bytes(data[: len(data) * 2 // 3])
+    elif damage == "flipped":
+        f.write_bytes(data[:2000] + bytes(b ^ 0xFF for b in data[2000:2100]) + data[2100:])
+    elif damage == "zeroed magic":
+        f.write_bytes(b"\0" * 8 + data[8:])
+    elif damage == "zeroed":
+        f.write_bytes(b"\0" * len(data))
+    elif damage == "empty":
+        f.write_bytes(b"")
+    elif damage == "not mcap":
+        f.write_text("hello, I am a text file\n")
+    return bag
+
+
+@pytest.mark.parametrize("damage,code", [("truncated", 1), ("flipped", 1), ("zeroed magic", 2),
+                                         ("zeroed", 2), ("empty", 2), ("not mcap", 2)])
+def test_info_exits_non_zero_on_a_damaged_bag(tmp_path: Path, damage: str, code: int,
+                                              capsys: pytest.CaptureFixture[str]) -> None:
+    """`oei-bag info` exited 0 on all six and printed only "intact: NO"."""
+    bag = _damaged(tmp_path, damage)
+    assert bag_main(["info", str(bag)]) == code
+    err = capsys.readouterr().err
+    assert ("damaged:" in err) if code == 1 else (len(err.strip().splitlines()) == 1)
+    assert "unpack requires" not in err
+
+
+@pytest.mark.parametrize("damage", ["zeroed magic", "zeroed", "empty", "not mcap"])
+def test_recover_refuses_what_is_not_mcap(tmp_path: Path, damage: str,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """`oei-bag recover` exited 0 on these and wrote an empty bag."""
+    bag = _damaged(tmp_path, damage)
+    out = tmp_path / "out"
+    assert bag_main(["recover", str(bag), str(out)]) == 2
+    assert not out.exists()
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_recover_keeps_what_a_truncated_bag_holds(tmp_path: Path) -> None:
+    bag = _damaged(tmp_path, "truncated")
+    out = tmp_path / "out"
+    assert bag_main(["recover", str(bag), str(out)]) == 0
+    assert bag_main(["info", str(out)]) == 0
+
+
+@pytest.mark.parametrize("command", ["info", "check", "recover", "replay"])
+def test_a_fifo_is_refused_not_waited_on(tmp_path: Path, command: str) -> None:
+    """A FIFO named x_0.mcap in a bag folder hung every command."""
+    import os
+
+    bag = tmp_path / "x"
+    bag.mkdir()
+    os.mkfifo(bag / "x_0.mcap")
+    exe = Path(sys.executable).parent / "oei-bag"
+    args = [str(exe), command, str(bag)] + ([str(tmp_path / "o")] if command == "recover"
+                                             else [])
+    proc = subprocess.run(args, capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2 and "not a regular file" in proc.stderr
+
+
+def test_metadata_yaml_is_cross_checked(tmp_path: Path,
+                                        capsys: pytest.CaptureFixture[str]) -> None:
+    bag = tmp_path / "m"
+    write_sample(bag)
+    meta = bag / "metadata.yaml"
+    data = yaml.safe_load(meta.read_text())
+    data["rosbag2_bagfile_information"]["topics_with_message_count"][0]["message_count"] = 9999
+    meta.write_text(yaml.safe_dump(data))
+    assert bag_main(["info", str(bag)]) == 1
+    assert "metadata.yaml says 9999" in capsys.readouterr().err
+    meta.write_text("!!python/object:os.system [echo]\n")          # safe_load refuses it
+    assert bag_main(["info", str(bag)]) == 1
+    assert "unreadable" in capsys.readouterr().err
+
+
+def test_replay_check_prints_its_verdict_first(tmp_path: Path) -> None:
+    """`oei-bag replay --check` printed 300 JSON lines to stdout and its verdict last, on
+    stderr. Now the verdict is the first line; JSON only with --json or --out."""
+    exe = Path(sys.executable).parent / "oei-bag"
+    bag = Path(__file__).resolve().parents[1] / "bags" / "driftdown_20kft"
+    proc = subprocess.run([str(exe), "replay", str(bag), "--check"], capture_output=True,
+                          text=True, timeout=300)
+    lines = proc.stdout.splitlines()
+    assert lines[0].startswith("replay PASS"), proc.stdout[:500]
+    assert not any(line.startswith("{") for line in lines)
+    out = tmp_path / "r.jsonl"
+    proc = subprocess.run([str(exe), "replay", str(bag), "--out", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0 and out.read_text().startswith("{")

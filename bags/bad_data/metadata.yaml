@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 224500000000
+    nanoseconds: 224899999857
   starting_time:
-    nanoseconds_since_epoch: 1797211604316309929
-  message_count: 14065
+    nanoseconds_since_epoch: 1797212125004195213
+  message_count: 14093
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -28,7 +28,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 230
+    message_count: 229
   - topic_metadata:
       name: /advisor/trim
       type: oei_advisor_msgs/msg/TrimAdvisory
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 228
+    message_count: 229
   - topic_metadata:
       name: /advisor/turn
       type: oei_advisor_msgs/msg/TurnAdvisory
@@ -72,29 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 228
-  - topic_metadata:
-      name: /air_data
-      type: oei_advisor_msgs/msg/AirData
-      serialization_format: cdr
-      offered_qos_profiles:
-      - history: keep_last
-        depth: 0
-        reliability: reliable
-        durability: volatile
-        deadline:
-          sec: 9223372036
-          nsec: 854775807
-        lifespan:
-          sec: 9223372036
-          nsec: 854775807
-        liveliness: automatic
-        liveliness_lease_duration:
-          sec: 9223372036
-          nsec: 854775807
-        avoid_ros_namespace_conventions: false
-      type_description_hash: ''
-    message_count: 4332
+    message_count: 229
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -116,7 +94,29 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 227
+    message_count: 229
+  - topic_metadata:
+      name: /air_data
+      type: oei_advisor_msgs/msg/AirData
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 4339
   - topic_metadata:
       name: /engine_state
       type: oei_advisor_msgs/msg/EngineState
@@ -138,7 +138,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 4330
+    message_count: 4339
   - topic_metadata:
       name: /sim/control_surfaces
       type: oei_advisor_msgs/msg/ControlSurfaces
@@ -160,7 +160,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 4490
+    message_count: 4499
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -168,9 +168,13 @@ rosbag2_bagfile_information:
   files:
   - path: bad_data_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797211604316309929
+      nanoseconds_since_epoch: 1797212125004195213
     duration:
-      nanoseconds: 224500000000
-    message_count: 14065
-  custom_data: {}
+      nanoseconds: 224899999857
+    message_count: 14093
+  custom_data:
+    lost_samples: '0'
+    out_of_order_samples: '0'
+    lost_samples_by_topic: ''
+    dropped_before_clock: '8'
   ros_distro: jazzy

@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 299549999953
+    nanoseconds: 299549999952
   starting_time:
-    nanoseconds_since_epoch: 1797211310545620918
+    nanoseconds_since_epoch: 1797211832836801052
   message_count: 19182
   topics_with_message_count:
   - topic_metadata:
@@ -168,9 +168,9 @@ rosbag2_bagfile_information:
   files:
   - path: cruise_failure_10kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797211310545620918
+      nanoseconds_since_epoch: 1797211832836801052
     duration:
-      nanoseconds: 299549999953
+      nanoseconds: 299549999952
     message_count: 19182
   custom_data: {}
   ros_distro: jazzy

@@ -4,8 +4,8 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 239500000000
   starting_time:
-    nanoseconds_since_epoch: 1797211385587537289
-  message_count: 15344
+    nanoseconds_since_epoch: 1797211907614233494
+  message_count: 15339
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -28,7 +28,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 243
+    message_count: 242
   - topic_metadata:
       name: /advisor/trim
       type: oei_advisor_msgs/msg/TrimAdvisory
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 243
+    message_count: 242
   - topic_metadata:
       name: /advisor/turn
       type: oei_advisor_msgs/msg/TurnAdvisory
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 243
+    message_count: 242
   - topic_metadata:
       name: /air_data
       type: oei_advisor_msgs/msg/AirData
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 4792
+    message_count: 4791
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -160,7 +160,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 4791
+    message_count: 4790
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -168,9 +168,9 @@ rosbag2_bagfile_information:
   files:
   - path: driftdown_20kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797211385587537289
+      nanoseconds_since_epoch: 1797211907614233494
     duration:
       nanoseconds: 239500000000
-    message_count: 15344
+    message_count: 15339
   custom_data: {}
   ros_distro: jazzy

@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 699500000000
+    nanoseconds: 699450000048
   starting_time:
-    nanoseconds_since_epoch: 1797211448562774897
+    nanoseconds_since_epoch: 1797211970576321125
   message_count: 44780
   topics_with_message_count:
   - topic_metadata:
@@ -28,7 +28,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 702
+    message_count: 704
   - topic_metadata:
       name: /advisor/trim
       type: oei_advisor_msgs/msg/TrimAdvisory
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 13992
+    message_count: 13991
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -138,7 +138,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 13991
+    message_count: 13990
   - topic_metadata:
       name: /sim/control_surfaces
       type: oei_advisor_msgs/msg/ControlSurfaces
@@ -168,9 +168,9 @@ rosbag2_bagfile_information:
   files:
   - path: oei_loiter_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797211448562774897
+      nanoseconds_since_epoch: 1797211970576321125
     duration:
-      nanoseconds: 699500000000
+      nanoseconds: 699450000048
     message_count: 44780
   custom_data: {}
   ros_distro: jazzy

@@ -3,18 +3,39 @@ complete records it finds, and says where and why it stopped."""
 
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import yaml
 from mcap.exceptions import McapError
-from mcap.records import Channel, Chunk, DataEnd, Footer, Message, Metadata, Schema
+from mcap.records import Channel, Chunk, Footer, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
+from zstandard import ZstdError
 
 from oei_advisor.bag.qos import OfferedQos, parse_profiles
 
 
 class BagError(ValueError):
     """A bag that cannot be read, with the reason."""
+
+
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
+def check_mcap_file(path: Path) -> None:
+    """Refuse what is not a regular file starting with the MCAP magic (a FIFO, a device, an
+    empty or a non-MCAP file), before anything reads it."""
+    if not path.exists():
+        raise BagError(f"{path}: no such file")
+    if not path.is_file():
+        raise BagError(f"{path}: not a regular file")
+    with open(path, "rb") as f:
+        head = f.read(len(MCAP_MAGIC))
+    if not head:
+        raise BagError(f"{path}: empty file")
+    if head != MCAP_MAGIC:
+        raise BagError(f"{path}: not an MCAP file (no MCAP magic at the start)")
 
 
 @dataclass(frozen=True)
@@ -51,13 +72,16 @@ class FileReport:
 def bag_files(path: str | Path) -> list[Path]:
     """The MCAP files of a bag directory (in split order) or a single file."""
     p = Path(path)
-    if p.is_file():
-        return [p]
-    if not p.is_dir():
+    if not p.exists():
         raise BagError(f"{p}: no such bag file or directory")
+    if not p.is_dir():
+        check_mcap_file(p)
+        return [p]
     files = sorted(p.glob("*.mcap"), key=lambda f: (len(f.stem), f.stem))
     if not files:
         raise BagError(f"{p}: no .mcap files in the bag directory")
+    for f in files:
+        check_mcap_file(f)
     return files
 
 
@@ -77,10 +101,10 @@ def scan_file(path: Path, messages: list[BagMessage] | None = None) -> FileRepor
                     _take(record, report, messages)
                 if isinstance(record, Footer):
                     report.complete = True
-    except (McapError, EOFError, ValueError, OSError, KeyError) as exc:
+    except struct.error:
+        report.error = "truncated or corrupt record (a record is cut short)"
+    except (McapError, EOFError, ValueError, OSError, KeyError, ZstdError) as exc:
         report.error = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
-    except Exception as exc:
-        report.error = f"{type(exc).__name__}: {exc}"
     if not report.complete and not report.error:
         report.error = "file ends without a footer (truncated)"
     return report
@@ -107,8 +131,6 @@ def _take(record: object, report: FileReport, messages: list[BagMessage] | None)
                                        record.log_time, record.publish_time))
     elif isinstance(record, Metadata):
         report.metadata[record.name] = dict(record.metadata)
-    elif isinstance(record, DataEnd):
-        pass
 
 
 @dataclass
@@ -139,6 +161,41 @@ class Bag:
         if not self.messages:
             return 0.0
         return (self.messages[-1].log_time_ns - self.messages[0].log_time_ns) * 1e-9
+
+
+def metadata_problems(bag: Bag) -> list[str]:
+    """Cross-check a bag directory's ``metadata.yaml`` (read with ``safe_load``) against the
+    MCAP files: the message count per topic and the file list. Empty when they agree, or when
+    there is no metadata.yaml (a single file, or a bag killed before it was written)."""
+    path = Path(bag.path)
+    meta_path = path / "metadata.yaml"
+    if not path.is_dir() or not meta_path.exists():
+        return []
+    if not meta_path.is_file():
+        return [f"{meta_path}: not a regular file"]
+    try:
+        meta = yaml.safe_load(meta_path.read_text())
+        info = meta["rosbag2_bagfile_information"]
+        counts = {t["topic_metadata"]["name"]: int(t["message_count"])
+                  for t in info["topics_with_message_count"]}
+        files = [str(f) for f in info.get("relative_file_paths", [])]
+    except (OSError, UnicodeDecodeError, yaml.YAMLError, KeyError, TypeError,
+            ValueError) as exc:
+        return [f"{meta_path}: unreadable ({type(exc).__name__})"]
+    problems = []
+    actual: dict[str, int] = {}
+    for m in bag.messages:
+        actual[m.topic] = actual.get(m.topic, 0) + 1
+    for topic in sorted(set(counts) | set(actual)):
+        want, have = counts.get(topic, 0), actual.get(topic, 0)
+        # latched topics are repeated at the start of each split file: the MCAP may hold more
+        if have < want or (have > want and len(bag.files) == 1):
+            problems.append(f"metadata.yaml says {want} message(s) on {topic}, the MCAP holds "
+                            f"{have}")
+    names = sorted(Path(f.path).name for f in bag.files)
+    if files and sorted(files) != names:
+        problems.append(f"metadata.yaml lists files {sorted(files)}, the bag has {names}")
+    return problems
 
 
 def read_bag(path: str | Path, *, strict: bool = False) -> Bag:

@@ -7,9 +7,10 @@ named ``pkg/msg/Type`` with the full definition text, channel metadata
 publish time = source timestamp. Files split by size or duration; the latest message of every
 transient-local (latched) topic is repeated at the start of each new file.
 
-Crash safety: every ``flush_period_s`` of log time the open chunk is closed and the stream
-flushed to the OS, so a kill -9 loses at most that much. ``oei-bag check`` / ``recover``
-read back every complete chunk.
+Crash safety: the open chunk is closed and the stream flushed to the OS every
+``flush_period_s`` of log time as messages are written, and by :meth:`BagWriter.flush`, which
+the recorder calls on a steady-clock timer, so a kill -9 loses at most the last period even
+when the topics go quiet. ``oei-bag check`` / ``recover`` read back every complete chunk.
 """
 
 from __future__ import annotations
@@ -77,6 +78,8 @@ class BagWriter:
         self._channel_ids: dict[str, int] = {}
         self._file_start_ns = 0
         self._last_flush_ns = 0
+        self._unflushed = 0
+        self.custom_data: dict[str, str] = {}     # rosbag2 metadata custom_data (strings)
         self.closed = False
         self._open_file()
 
@@ -165,9 +168,20 @@ class BagWriter:
             topic.count += 1
         if topic.latched:
             topic.last = (data, log_ns, pub_ns)
+        self._unflushed += 1
         if self.flush_period_ns and log_ns - self._last_flush_ns >= self.flush_period_ns:
             self._writer.flush()            # close the chunk: it survives a kill -9
             self._last_flush_ns = log_ns
+            self._unflushed = 0
+
+    def flush(self) -> int:
+        """Close the open chunk and hand it to the OS now (what a kill -9 cannot take back);
+        returns the number of messages it held (0: nothing to do)."""
+        if self.closed or self._writer is None or not self._unflushed:
+            return 0
+        n, self._unflushed = self._unflushed, 0
+        self._writer.flush()
+        return n
 
     def close(self) -> None:
         if self.closed:
@@ -207,7 +221,7 @@ class BagWriter:
                        "starting_time": {"nanoseconds_since_epoch": f.start_ns},
                        "duration": {"nanoseconds": max(f.end_ns - f.start_ns, 0)},
                        "message_count": f.count} for f in self.files],
-            "custom_data": {},
+            "custom_data": {str(k): str(v) for k, v in self.custom_data.items()},
             "ros_distro": ROS_DISTRO,
         }
         return yaml.safe_dump({"rosbag2_bagfile_information": info}, sort_keys=False)

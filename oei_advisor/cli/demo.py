@@ -132,11 +132,18 @@ def panel(latest: dict, sim_t0: list[float], duration_s: float):
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="oei-demo", description=__doc__.split("\n")[0])
-    p.add_argument("--out", default="out/demo")
-    p.add_argument("--rtf", type=float, default=8.0)
-    p.add_argument("--scenario", default=str(DEFAULT_SCENARIO))
-    p.add_argument("--no-panel", action="store_true")
+    p = argparse.ArgumentParser(
+        prog="oei-demo", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        description="Fly the demo mission (JSBSim's 737, one engine shut down to loiter, the "
+                    "advice flown) with the sim bridge, the advisor and the recorder as three "
+                    "ROS 2 processes; show a live panel, print a summary and write a report.")
+    p.add_argument("--out", default="out/demo",
+                   help="The folder for the bag (mission_bag/) and the report (report/).")
+    p.add_argument("--rtf", type=float, default=8.0,
+                   help="Sim time per wall second (0: as fast as possible).")
+    p.add_argument("--scenario", default=str(DEFAULT_SCENARIO), help="The scenario to fly.")
+    p.add_argument("--no-panel", action="store_true",
+                   help="Print progress lines instead of the live panel.")
     args = p.parse_args(argv)
     from rich.console import Console
     from rich.live import Live

@@ -102,17 +102,44 @@ def run_mission(scenario: str | Path, bag_dir: str | Path, rtf: float = 10.0,
     return codes
 
 
+def input_completeness(bag_dir: str | Path) -> str:
+    """What the recording of the mission's air_data lost, in words."""
+    import numpy as np
+    from oei_advisor_msgs.msg import AirData
+    from rclpy.serialization import deserialize_message
+
+    from oei_advisor.bag.completeness import completeness
+    from oei_advisor.bag.reader import BagError, read_bag
+
+    try:
+        bag = read_bag(bag_dir)
+    except BagError as exc:
+        return f"no readable bag: {exc}"
+    stamps = []
+    for m in bag.topic_messages("/air_data"):
+        h = deserialize_message(m.data, AirData).header.stamp
+        stamps.append(h.sec + h.nanosec * 1e-9)
+    return completeness(bag_dir, "/air_data", np.array(stamps)).describe()
+
+
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="oei-mission", description=__doc__.split("\n")[0])
-    p.add_argument("scenario")
-    p.add_argument("-o", "--output", required=True, help="bag directory to create")
-    p.add_argument("--rtf", type=float, default=10.0, help="real-time factor (0 = max)")
-    p.add_argument("--param", action="append", default=[], help="advisor parameter n:=v")
+    p = argparse.ArgumentParser(
+        prog="oei-mission", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        description="Fly a scenario with the sim bridge, the advisor and the recorder as "
+                    "separate ROS 2 processes, and say what the recording lost.")
+    p.add_argument("scenario", help="The scenario YAML file to fly.")
+    p.add_argument("-o", "--output", required=True, help="The bag directory to create.")
+    p.add_argument("--rtf", type=float, default=10.0,
+                   help="Sim time per wall second (0: as fast as possible).")
+    p.add_argument("--param", action="append", default=[],
+                   help="An advisor parameter, NAME:=VALUE (repeatable).")
     p.add_argument("--bridge-param", action="append", default=[],
-                   help="sim bridge parameter n:=v (e.g. publish_rate_hz:=20.0)")
+                   help="A sim bridge parameter, NAME:=VALUE, e.g. publish_rate_hz:=20.0 "
+                        "(repeatable).")
     args = p.parse_args(argv)
     codes = run_mission(args.scenario, args.output, args.rtf, args.param, args.bridge_param)
     print(f"oei-mission: {args.scenario} -> {args.output}: exit codes {codes}")
+    print(f"oei-mission: {input_completeness(args.output)}")
     return 0 if all(c == 0 for c in codes.values()) else 1
 
 

@@ -234,44 +234,58 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="oei-perf", description=__doc__.split("\n")[0])
-    p.add_argument("--aircraft", default=None, help="aircraft YAML (default: bundled B737-300)")
+    fmt = argparse.ArgumentDefaultsHelpFormatter
+    p = argparse.ArgumentParser(prog="oei-perf", formatter_class=fmt,
+                                description="Run the performance model from the command line: "
+                                            "the thesis tables, one flight condition, plots, "
+                                            "timing and calibration.")
+    p.add_argument("--aircraft", default=None,
+                   help="The aircraft YAML file (default: the bundled B737-300).")
     sub = p.add_subparsers(dest="command", required=True)
 
     def model_arg(sp: argparse.ArgumentParser, default: str = "corrected") -> None:
-        sp.add_argument("--model", choices=VARIANTS, default=default)
+        sp.add_argument("--model", choices=VARIANTS, default=default,
+                        help="The performance model variant.")
 
-    s = sub.add_parser("tables", help="every reproduced thesis table beside the thesis value")
+    s = sub.add_parser("tables", formatter_class=fmt,
+                       help="Print every reproduced thesis table beside the thesis's value.")
     model_arg(s)
-    s.add_argument("--json", action="store_true")
+    s.add_argument("--json", action="store_true", help="Print JSON instead of a table.")
     s.set_defaults(func=cmd_tables)
 
-    s = sub.add_parser("point", help="envelope, optima, trim and turn at one condition")
+    s = sub.add_parser("point", formatter_class=fmt,
+                       help="Print the envelope, optima, trim and turn at one condition.")
     model_arg(s)
-    s.add_argument("--alt-ft", type=float, required=True)
-    s.add_argument("--mass-kg", type=float, required=True)
-    s.add_argument("--engine-out", choices=[e.value for e in EngineOut], default="none")
-    s.add_argument("--mach", type=float, default=None, help="speed for trim and turn")
+    s.add_argument("--alt-ft", type=float, required=True, help="Pressure altitude in feet.")
+    s.add_argument("--mass-kg", type=float, required=True, help="Gross mass in kg.")
+    s.add_argument("--engine-out", choices=[e.value for e in EngineOut], default="none",
+                   help="Which engine is out.")
+    s.add_argument("--mach", type=float, default=None,
+                   help="The Mach number for the trim and the turn (default: the advised one).")
     s.add_argument("--usable-fuel-kg", type=float, default=None,
-                   help="fuel to burn (default: the fuel on board less the reserve)")
+                   help="The fuel to burn (default: the fuel on board less the reserve).")
     s.add_argument("--fuel-kg", type=float, default=None,
-                   help="fuel on board (default: full tanks, or what the mass allows above "
-                        "the max zero-fuel mass)")
-    s.add_argument("--turn-bank-deg", type=float, default=20.0)
-    s.add_argument("--json", action="store_true")
+                   help="The fuel on board (default: full tanks, or what the mass allows "
+                        "above the max zero-fuel mass).")
+    s.add_argument("--turn-bank-deg", type=float, default=20.0,
+                   help="The bank angle of the turn margins, in degrees.")
+    s.add_argument("--json", action="store_true", help="Print JSON (SI) instead of a table.")
     s.set_defaults(func=cmd_point)
 
-    s = sub.add_parser("plot", help="PNG figures to compare with the thesis's")
+    s = sub.add_parser("plot", formatter_class=fmt,
+                       help="Write PNG figures to compare with the thesis's.")
     model_arg(s)
-    s.add_argument("--out", required=True)
+    s.add_argument("--out", required=True, help="The folder to write the PNG files to.")
     s.set_defaults(func=cmd_plot)
 
-    s = sub.add_parser("bench", help="time one full advisory computation")
+    s = sub.add_parser("bench", formatter_class=fmt,
+                       help="Time one full advisory computation.")
     model_arg(s)
-    s.add_argument("--repeat", type=int, default=200)
+    s.add_argument("--repeat", type=int, default=200, help="How many times to time it.")
     s.set_defaults(func=cmd_bench)
 
-    s = sub.add_parser("calibrate", help="refit a variant's calibration on the AEO manual data")
+    s = sub.add_parser("calibrate", formatter_class=fmt,
+                       help="Refit a variant's calibration on the AEO manual data.")
     model_arg(s)
     s.set_defaults(func=cmd_calibrate)
     return p

@@ -26,6 +26,7 @@ from rcl_interfaces.msg import (
     SetParametersResult,
 )
 from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -39,6 +40,7 @@ from rclpy.qos import (
 from oei_advisor.advisor.core import Advisor, AdvisorConfig
 from oei_advisor.advisor.perf_factor import MODES as PERF_FACTOR_MODES
 from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft
+from oei_advisor.nodes.cli_args import node_parser, one_line, split_args
 from oei_advisor.nodes.conversions import (
     advisories_to_msgs,
     air_data_from_msg,
@@ -240,16 +242,19 @@ class AdvisorNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    rclpy.init(args=argv if argv is not None else sys.argv)
+    own, full = split_args(argv)
+    node_parser("oei-advisor-node", "Run the OEI performance advisor: air_data and "
+                "engine_state in, advisor/speed, advisor/trim, advisor/turn and /diagnostics "
+                "out.", PARAMETERS).parse_args(own)
+    rclpy.init(args=full)
     node = None
     try:
         node = AdvisorNode()
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except (AircraftDataError, ValueError) as exc:
-        print(f"oei-advisor-node: {exc}", file=sys.stderr)
-        return 2
+    except (AircraftDataError, ValueError, ParameterException) as exc:
+        return one_line("oei-advisor-node", exc)
     finally:
         if node is not None:
             node.destroy_node()

@@ -22,6 +22,7 @@ from rosgraph_msgs.msg import Clock
 
 from oei_advisor.bag.qos import OfferedQos, to_rclpy
 from oei_advisor.bag.reader import Bag, BagError, read_bag
+from oei_advisor.nodes.cli_args import split_args
 from oei_advisor.nodes.conversions import s_to_stamp
 from oei_advisor.nodes.recorder_node import message_class
 
@@ -91,24 +92,28 @@ def parse_remaps(items: list[str]) -> dict[str, str]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args_in = list(sys.argv[1:] if argv is None else argv)
-    ros_args: list[str] = []
-    if "--ros-args" in args_in:
-        i = args_in.index("--ros-args")
-        ros_args, args_in = args_in[i:], args_in[:i]
-    p = argparse.ArgumentParser(prog="oei-play", description=__doc__.split("\n")[0])
-    p.add_argument("bag")
-    p.add_argument("--rate", type=float, default=1.0)
-    p.add_argument("--start-offset", type=float, default=0.0, help="seconds into the bag")
-    p.add_argument("--loop", action="store_true")
-    p.add_argument("--duration", type=float, default=0.0, help="play only this many seconds")
-    p.add_argument("--topics", nargs="+", default=None)
-    p.add_argument("--remap", nargs="+", default=[])
+    own, full = split_args(argv)
+    p = argparse.ArgumentParser(
+        prog="oei-play", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        description="Play an MCAP bag's messages back on their topics, with their recorded "
+                    "QoS and timing. ROS arguments follow --ros-args.")
+    p.add_argument("bag", help="The bag directory or .mcap file.")
+    p.add_argument("--rate", type=float, default=1.0, help="Playback speed (2 = twice as fast).")
+    p.add_argument("--start-offset", type=float, default=0.0,
+                   help="Start this many seconds into the bag.")
+    p.add_argument("--loop", action="store_true", help="Play the bag again and again.")
+    p.add_argument("--duration", type=float, default=0.0,
+                   help="Play only this many seconds of the bag (0: all of it).")
+    p.add_argument("--topics", nargs="+", default=None,
+                   help="Play only these topics (default: all).")
+    p.add_argument("--remap", nargs="+", default=[],
+                   help="Publish topic FROM as TO, written FROM:=TO.")
     p.add_argument("--clock", nargs="?", type=float, const=100.0, default=None,
-                   help="publish /clock at this rate (Hz, default 100)")
+                   help="Publish /clock with the bag's time at this rate in Hz (100 when no "
+                        "rate is given).")
     p.add_argument("--delay", type=float, default=0.5,
-                   help="seconds to wait for subscribers before playing")
-    args = p.parse_args(args_in)
+                   help="Seconds to wait for subscribers before playing.")
+    args = p.parse_args(own)
     if args.rate <= 0:
         p.error("--rate must be > 0")
     try:
@@ -118,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"oei-play: cannot play {args.bag}: {exc}", file=sys.stderr)
         return 2
     topics = {t if t.startswith("/") else "/" + t for t in args.topics} if args.topics else None
-    rclpy.init(args=["oei-play", *ros_args])
+    rclpy.init(args=full)
     node = None
     try:
         node = PlayerNode(bag, topics, remap, args.clock is not None)

@@ -7,7 +7,14 @@ Raw (serialized) subscriptions: nothing is deserialized on the hot path. Each to
 subscribed once a publisher appears, with a QoS adapted to the publishers' offers (reliable
 only if all offer it, transient-local only if all do, as rosbag2 does). Log time = receive
 time on the node clock; publish time = the DDS source timestamp. SIGINT and SIGTERM close the
-bag properly; after a kill -9, ``oei-bag recover`` gets back every complete chunk.
+bag properly. A steady-clock timer closes the open chunk every ``--flush-period`` seconds, so
+after a kill -9 ``oei-bag recover`` gets back everything but at most that last period, even
+when the topics have gone quiet.
+
+Loss is counted, not hidden: for a topic with one publisher a jump in the DDS publication
+sequence number is a lost sample, a source timestamp that goes back is an out-of-order one.
+Both are logged as they happen (at most every 5 s per topic), printed at the end and written to
+``metadata.yaml`` (``custom_data``: ``lost_samples``, ``out_of_order_samples``, per topic).
 """
 
 from __future__ import annotations
@@ -15,9 +22,11 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from dataclasses import dataclass
 from typing import Any
 
 import rclpy
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -25,9 +34,23 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from oei_advisor.bag.msgdefs import MessageDefinitionError
 from oei_advisor.bag.qos import OfferedQos, from_rclpy
 from oei_advisor.bag.writer import BagWriter, SplitPolicy
+from oei_advisor.nodes.cli_args import split_args
 
 EXCLUDED_BY_DEFAULT = {"/rosout", "/parameter_events"}
 DISCOVERY_PERIOD_S = 0.25
+LOSS_LOG_PERIOD_S = 5.0
+
+
+@dataclass
+class TopicStats:
+    """What one topic's samples said about loss."""
+
+    received: int = 0
+    lost: int = 0                  # publication sequence numbers skipped (one publisher only)
+    out_of_order: int = 0          # source timestamp earlier than the previous one
+    last_sequence: int = -1
+    last_source_ns: int = 0
+    logged_at_s: float = -1e9
 
 
 def message_class(type_name: str) -> Any:
@@ -55,7 +78,14 @@ class RecorderNode(Node):
         self.subscriptions_by_topic: dict[str, Any] = {}
         self.received = 0
         self.dropped_before_clock = 0
-        self.create_timer(DISCOVERY_PERIOD_S, self.discover)
+        self.stats: dict[str, TopicStats] = {}
+        self.single_publisher: dict[str, bool] = {}
+        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(DISCOVERY_PERIOD_S, self.discover, clock=self.steady)
+        # closes the open chunk on the steady clock: a kill -9 loses at most one period even
+        # when nothing is being written (a chunk used to close only when a message came)
+        self.create_timer(writer.flush_period_ns * 1e-9 or 1.0, self.writer.flush,
+                          clock=self.steady)
         self.discover()
 
     def _want(self, topic: str) -> bool:
@@ -64,6 +94,8 @@ class RecorderNode(Node):
         return topic in self.wanted
 
     def discover(self) -> None:
+        for topic in self.stats:
+            self.single_publisher[topic] = self.count_publishers(topic) == 1
         for topic, types in self.get_topic_names_and_types():
             if topic in self.subscriptions_by_topic or not self._want(topic) or not types:
                 continue
@@ -79,6 +111,8 @@ class RecorderNode(Node):
                 self.get_logger().warning(f"not recording {topic} ({type_name}): {exc}")
                 self.subscriptions_by_topic[topic] = None
                 continue
+            self.stats[topic] = TopicStats()
+            self.single_publisher[topic] = len(offers) == 1
             self.subscriptions_by_topic[topic] = self.create_subscription(
                 cls, topic, lambda data, info, t=topic: self._on_message(t, data, info),
                 adapted_qos(offers), raw=True)
@@ -92,25 +126,59 @@ class RecorderNode(Node):
         source = info.get("source_timestamp", 0) if isinstance(info, dict) else 0
         self.writer.write(topic, data, log_ns, source or log_ns)
         self.received += 1
+        self._account(topic, info if isinstance(info, dict) else {}, source)
+
+    def _account(self, topic: str, info: dict, source_ns: int) -> None:
+        """Count lost and out-of-order samples of one topic, and say so as it happens."""
+        st = self.stats.setdefault(topic, TopicStats())
+        st.received += 1
+        seq = int(info.get("publication_sequence_number", 0) or 0)
+        lost = old = 0
+        if self.single_publisher.get(topic) and 0 < seq < 2**63:
+            if st.last_sequence > 0 and seq > st.last_sequence + 1:
+                lost = seq - st.last_sequence - 1
+            st.last_sequence = seq
+        if source_ns and st.last_source_ns and source_ns < st.last_source_ns:
+            old = 1
+        st.last_source_ns = max(st.last_source_ns, source_ns)
+        st.lost += lost
+        st.out_of_order += old
+        now = self.steady.now().nanoseconds * 1e-9
+        if (lost or old) and now - st.logged_at_s >= LOSS_LOG_PERIOD_S:
+            st.logged_at_s = now
+            self.get_logger().warning(f"{topic}: {st.lost} sample(s) lost, {st.out_of_order} "
+                                      f"out of order so far (of {st.received} received)")
+
+    def loss_summary(self) -> dict[str, str]:
+        """The loss figures, as rosbag2 metadata custom_data (strings)."""
+        lost = {t: s.lost for t, s in self.stats.items() if s.lost}
+        old = {t: s.out_of_order for t, s in self.stats.items() if s.out_of_order}
+        return {"lost_samples": str(sum(lost.values())),
+                "out_of_order_samples": str(sum(old.values())),
+                "lost_samples_by_topic": ", ".join(f"{t}={n}" for t, n in sorted(lost.items())),
+                "dropped_before_clock": str(self.dropped_before_clock)}
 
 
 def main(argv: list[str] | None = None) -> int:
-    args_in = list(sys.argv[1:] if argv is None else argv)
-    ros_args: list[str] = []
-    if "--ros-args" in args_in:
-        i = args_in.index("--ros-args")
-        ros_args = args_in[i:]
-        args_in = args_in[:i]
-    parser = argparse.ArgumentParser(prog="oei-record", description=__doc__.split("\n")[0])
-    parser.add_argument("topics", nargs="*")
-    parser.add_argument("-o", "--output", required=True, help="bag directory to create")
-    parser.add_argument("-a", "--all", action="store_true", help="record every topic found")
-    parser.add_argument("--max-bytes", type=int, default=0, help="split files at this size")
+    own, full = split_args(argv)
+    parser = argparse.ArgumentParser(
+        prog="oei-record", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        description="Record ROS 2 topics to an MCAP bag the way rosbag2 does (a directory "
+                    "with NAME_0.mcap and metadata.yaml). ROS arguments follow --ros-args, "
+                    "e.g. --ros-args -p use_sim_time:=true.")
+    parser.add_argument("topics", nargs="*", help="The topics to record.")
+    parser.add_argument("-o", "--output", required=True,
+                        help="The bag directory to create (it must not exist or be empty).")
+    parser.add_argument("-a", "--all", action="store_true",
+                        help="Record every topic found, except /rosout and /parameter_events.")
+    parser.add_argument("--max-bytes", type=int, default=0,
+                        help="Split files at this size in bytes (0: never).")
     parser.add_argument("--max-duration", type=float, default=0.0,
-                        help="split files after this many seconds")
+                        help="Split files after this many seconds of log time (0: never).")
     parser.add_argument("--flush-period", type=float, default=1.0,
-                        help="close a chunk at least this often (seconds of log time)")
-    args = parser.parse_args(args_in)
+                        help="Close the open chunk at least this often, in seconds: a kill -9 "
+                             "loses at most this much.")
+    args = parser.parse_args(own)
     if not args.topics and not args.all:
         parser.error("give topics to record, or --all")
     try:
@@ -119,7 +187,7 @@ def main(argv: list[str] | None = None) -> int:
     except (FileExistsError, OSError) as exc:
         print(f"oei-record: {exc}", file=sys.stderr)
         return 2
-    rclpy.init(args=["oei-record", *ros_args])
+    rclpy.init(args=full)
     node = None
     try:
         node = RecorderNode(writer, args.topics, args.all)
@@ -127,10 +195,14 @@ def main(argv: list[str] | None = None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        loss = node.loss_summary() if node is not None else {}
+        writer.custom_data.update(loss)
         writer.close()
         if node is not None:
             print(f"oei-record: wrote {sum(t.count for t in writer.topics.values())} messages "
-                  f"on {len(writer.topics)} topics to {writer.dir}", file=sys.stderr)
+                  f"on {len(writer.topics)} topics to {writer.dir}; lost "
+                  f"{loss['lost_samples']}, out of order {loss['out_of_order_samples']}",
+                  file=sys.stderr)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -35,11 +35,13 @@ from rcl_interfaces.msg import (
 )
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.srv import SetParameters
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
+from oei_advisor.nodes.cli_args import node_parser, one_line, split_args
 from oei_advisor.nodes.conversions import air_data_to_msg, s_to_stamp
 from oei_advisor.sim.flight import SimulatedFlight
 from oei_advisor.sim.jsbsim_model import ENGINE_COUNT, InitialConditions, SimState
@@ -293,27 +295,24 @@ def run(node: SimBridgeNode, executor: SingleThreadedExecutor) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = list(sys.argv if argv is None else argv)
-    scenario = None
-    if "--scenario" in args:
-        i = args.index("--scenario")
-        if i + 1 >= len(args):
-            print("oei-sim-bridge: --scenario needs a file", file=sys.stderr)
-            return 2
-        scenario = args[i + 1]
-        del args[i:i + 2]
-    rclpy.init(args=args)
+    own, full = split_args(argv)
+    parser = node_parser("oei-sim-bridge", "Fly JSBSim's 737 in process and publish it as "
+                         "air_data, engine_state, sim/control_surfaces and /clock.", PARAMETERS)
+    parser.add_argument("--scenario", default=None, metavar="FILE",
+                        help="Play this YAML scenario to its end, then exit (default: none, "
+                             "fly the initial conditions until stopped).")
+    args = parser.parse_args(own)
+    rclpy.init(args=full)
     node = None
     try:
-        node = SimBridgeNode(scenario)
+        node = SimBridgeNode(args.scenario)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         run(node, executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except (ScenarioError, ValueError, RuntimeError) as exc:
-        print(f"oei-sim-bridge: {exc}", file=sys.stderr)
-        return 2
+    except (ScenarioError, ValueError, RuntimeError, ParameterException) as exc:
+        return one_line("oei-sim-bridge", exc)
     finally:
         if node is not None:
             node.destroy_node()

@@ -20,6 +20,7 @@ from oei_advisor_msgs.msg import (
 )
 from rclpy.serialization import deserialize_message
 
+from oei_advisor.bag.completeness import completeness
 from oei_advisor.bag.reader import Bag, read_bag
 from oei_advisor.nodes.conversions import stamp_to_s
 
@@ -77,6 +78,7 @@ class MissionSummary:
     turn_verdict: str = ""
     perf_factor_final: float = float("nan")
     invalid_advisories: int = 0
+    input_completeness: str = ""      # what the recording lost, in words
     # time series for the plots (sim seconds from the first input)
     series: dict[str, np.ndarray] = field(default_factory=dict)
 
@@ -106,6 +108,8 @@ def analyse(bag_path: str | Path, endurance_window_s: tuple[float, float] | None
     ts = lambda m: stamp_to_s(m.header.stamp) - t0  # noqa: E731
     t_air = np.array([ts(a) for a in air])
     summary = MissionSummary(duration_s=float(t_air[-1]))
+    summary.input_completeness = completeness(
+        bag_path, "/air_data", np.array([stamp_to_s(a.header.stamp) for a in air])).describe()
     # failure and detection
     down = next((e for e in eng if any(not s.running for s in e.engines)), None)
     if down is not None:
@@ -214,6 +218,7 @@ def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
             ("engine shut down at", f"{s.failure_s:.1f} s"),
             ("advisor saw it after", f"{s.detection_delay_s:.2f} s of input time (published "
                                      f"{s.detection_publish_lag_s:.2f} s later)"),
+            ("inputs recorded", s.input_completeness),
             ("advised turn side", s.advised_turn_side or "—"),
             ("perf factor at the end", f"{s.perf_factor_final:.3f}"),
             ("invalid advisories", str(s.invalid_advisories))]

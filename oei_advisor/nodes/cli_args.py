@@ -1,0 +1,47 @@
+"""Command lines of the node executables: ``--help`` that documents the ROS parameters and
+exits without starting a node, plain options split from ROS arguments with rclpy's own
+``remove_ros_args``, and start-up errors in one line."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from rclpy.utilities import remove_ros_args
+
+
+def parameter_help(parameters: dict[str, tuple[Any, str, dict]]) -> str:
+    """The epilog of a node's --help: every declared parameter, its default and its range."""
+    lines = ["ROS parameters (set with --ros-args -p NAME:=VALUE):"]
+    for name, (default, text, extra) in parameters.items():
+        rng = extra.get("floating_point_range") or extra.get("integer_range")
+        bounds = f" [{rng[0].from_value:g} .. {rng[0].to_value:g}]" if rng else ""
+        ro = " (read-only)" if extra.get("read_only") else ""
+        lines.append(f"  {name} (default {default!r}){bounds}{ro}: {text}")
+    return "\n".join(lines)
+
+
+class _Formatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
+    """Keeps the parameter list's lines and shows every option's default."""
+
+
+def node_parser(prog: str, description: str, parameters: dict[str, tuple[Any, str, dict]]
+                ) -> argparse.ArgumentParser:
+    return argparse.ArgumentParser(prog=prog, description=description,
+                                   epilog=parameter_help(parameters), formatter_class=_Formatter)
+
+
+def split_args(argv: list[str] | None) -> tuple[list[str], list[str]]:
+    """(the program's own arguments, the full argv for rclpy.init)."""
+    full = list(sys.argv if argv is None else argv)
+    if not full:
+        full = ["node"]
+    return remove_ros_args(args=full)[1:], full
+
+
+def one_line(prog: str, exc: BaseException) -> int:
+    """Print a start-up failure as one line naming the cause; the exit code 2."""
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    print(f"{prog}: cannot start: {text}", file=sys.stderr)
+    return 2
