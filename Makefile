@@ -8,8 +8,11 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.stamps
 BUILD := build
 
-# DDS discovery stays on loopback for every command of ours (see shared/notes/ros2-from-pypi.md).
+# DDS stays on loopback for every command of ours: discovery (ROS_AUTOMATIC_DISCOVERY_RANGE)
+# and the sockets (the Fast DDS profile config/fastdds_loopback.xml: UDP on 127.0.0.1 only).
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+export FASTRTPS_DEFAULT_PROFILES_FILE := $(CURDIR)/config/fastdds_loopback.xml
+export FASTDDS_DEFAULT_PROFILES_FILE := $(CURDIR)/config/fastdds_loopback.xml
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 export PYTHONDONTWRITEBYTECODE := 1
 

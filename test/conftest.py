@@ -3,18 +3,23 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 # Set before anything initialises rclpy (rcl reads these at context init), and inherited by
 # every subprocess a test starts. Without the first, Fast DDS multicasts discovery out of every
 # interface; see shared/notes/ros2-from-pypi.md.
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.pop("ROS_LOCALHOST_ONLY", None)
+# ... and the Fast DDS profile that binds UDP to 127.0.0.1 only (config/fastdds_loopback.xml)
+LOOPBACK_PROFILE = str(Path(__file__).resolve().parents[1] / "config" / "fastdds_loopback.xml")
+os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = LOOPBACK_PROFILE
+os.environ["FASTDDS_DEFAULT_PROFILES_FILE"] = LOOPBACK_PROFILE
 if "OEI_TEST_ROS_DOMAIN_ID" not in os.environ:
     # 1..100: a domain per test run, so a running demo and a test run never see each other.
     os.environ["OEI_TEST_ROS_DOMAIN_ID"] = str(1 + os.getpid() % 100)
 os.environ["ROS_DOMAIN_ID"] = os.environ["OEI_TEST_ROS_DOMAIN_ID"]
 
-import pytest
+import pytest  # noqa: E402
 
 
 @pytest.fixture(scope="session")

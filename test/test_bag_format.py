@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 import yaml
 from mcap.reader import make_reader
-from mcap_ros2.reader import read_ros2_messages
+from mcap_ros2.decoder import DecoderFactory
 from oei_advisor_msgs.msg import AirData, SpeedAdvisory
 from rclpy.serialization import deserialize_message, serialize_message
 from rosbags.highlevel import AnyReader
@@ -21,6 +21,14 @@ from oei_advisor.bag.qos import KEYS, OfferedQos, parse_profiles
 from oei_advisor.bag.reader import BagError, read_bag
 from oei_advisor.bag.writer import BagWriter, SplitPolicy
 from oei_advisor.cli.bag import main as bag_main
+
+
+def read_ros2_decoded(path: str) -> list:
+    """(schema, channel, message, decoded) of every message, through the mcap reader and
+    mcap-ros2-support's decoder factory (the non-deprecated API)."""
+    with open(path, "rb") as f:
+        return list(make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages())
+
 
 T0 = 1_700_000_000_000_000_000
 LATCHED = OfferedQos(durability="transient_local", depth=1)
@@ -85,9 +93,9 @@ def test_independent_readers_decode_everything(tmp_path: Path) -> None:
     assert len(decoded) == 510
     alts = [m.pressure_altitude_m for m in decoded if hasattr(m, "pressure_altitude_m")]
     assert alts == [float(i) for i in range(500)]
-    via_mcap = list(read_ros2_messages(str(bag / "b_0.mcap")))
+    via_mcap = read_ros2_decoded(str(bag / "b_0.mcap"))
     assert len(via_mcap) == 510
-    assert via_mcap[0].ros_msg.mach == pytest.approx(0.4)
+    assert via_mcap[0][3].mach == pytest.approx(0.4)
 
 
 def test_split_repeats_latched_topics(tmp_path: Path) -> None:
@@ -96,8 +104,8 @@ def test_split_repeats_latched_topics(tmp_path: Path) -> None:
     files = sorted(bag.glob("*.mcap"), key=lambda f: int(f.stem.split("_")[-1]))
     assert len(files) == 4                     # 20 s of data, 5 s per file
     for f in files[1:]:
-        msgs = list(read_ros2_messages(str(f)))
-        assert msgs[0].channel.topic == "/advisor/speed", f"{f.name} does not start latched"
+        msgs = read_ros2_decoded(str(f))
+        assert msgs[0][1].topic == "/advisor/speed", f"{f.name} does not start latched"
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert meta["relative_file_paths"] == [f.name for f in files]
     # the repeats are not counted twice in the topic totals

@@ -25,12 +25,14 @@ ROSDEP_KEYS = {
     "builtin_interfaces": "builtin_interfaces",
     "rcl_interfaces": "rcl_interfaces",
     "oei_advisor_msgs": "oei_advisor_msgs",
-    "jsbsim": "python3-jsbsim-pip",
-    "mcap": "python3-mcap-pip",
-    "mcap_ros2": "python3-mcap-ros2-support-pip",
-    "zstandard": "python3-zstandard",
     "ament_index_python": "ament_index_python",
+    "launch": "launch",
+    "launch_ros": "launch_ros",
 }
+# no rosdep key exists for these (issue 12: the "-pip" keys we had declared were invented):
+# they must be pinned in requirements.lock and named in the README as pip-only
+PIP_ONLY = {"jsbsim": "jsbsim", "mcap": "mcap", "mcap_ros2": "mcap-ros2-support",
+            "zstandard": "zstandard"}
 
 
 def _imports(package_dir: Path) -> set[str]:
@@ -60,7 +62,13 @@ def test_manifests_parse() -> None:
 def test_exec_depends_cover_imports() -> None:
     pkg = parse_package(str(ROOT / "package.xml"))
     declared = {d.name for d in pkg.exec_depends} | {d.name for d in pkg.run_depends}
-    imported = _imports(ROOT / "oei_advisor")
+    imported = _imports(ROOT / "oei_advisor") | _imports(ROOT / "launch")
+    lock = (ROOT / "requirements.lock").read_text().lower()
+    readme = (ROOT / "README.md").read_text()
+    for name in sorted(imported & set(PIP_ONLY)):
+        assert f"{PIP_ONLY[name]}==" in lock, f"{name} is not pinned in requirements.lock"
+        assert f"`{PIP_ONLY[name]}`" in readme, f"the README does not name {name} as pip-only"
+    imported -= set(PIP_ONLY)
     unknown = sorted(name for name in imported if name not in ROSDEP_KEYS)
     assert not unknown, f"imports without a rosdep mapping in this test: {unknown}"
     missing = sorted(ROSDEP_KEYS[name] for name in imported if ROSDEP_KEYS[name] not in declared)

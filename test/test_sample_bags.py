@@ -7,12 +7,22 @@ from pathlib import Path
 
 import pytest
 import yaml
-from mcap_ros2.reader import read_ros2_messages
+from mcap_ros2.decoder import DecoderFactory
 from rosbags.highlevel import AnyReader
 
 from oei_advisor.bag.qos import KEYS
 from oei_advisor.bag.reader import read_bag
 from oei_advisor.bag.replay import replay
+
+
+def read_ros2_decoded(path: str) -> list:
+    """(schema, channel, message, decoded) of every message, through the mcap reader and
+    mcap-ros2-support's decoder factory (the non-deprecated API)."""
+    from mcap.reader import make_reader
+
+    with open(path, "rb") as f:
+        return list(make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages())
+
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
 NAMES = ["cruise_failure_10kft", "driftdown_20kft", "oei_loiter", "bad_data"]
@@ -37,8 +47,8 @@ def test_independent_readers_decode_every_message(bag_dir: Path) -> None:
     assert n == len(ours.messages) > 1000
     m = 0
     for f in sorted(bag_dir.glob("*.mcap")):
-        for msg in read_ros2_messages(str(f)):
-            assert msg.ros_msg is not None
+        for _, _, _, decoded in read_ros2_decoded(str(f)):
+            assert decoded is not None
             m += 1
     assert m == n
 

@@ -39,16 +39,19 @@ from collections.abc import Callable
 from pathlib import Path
 
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+_PROFILE = str(Path(__file__).resolve().parents[1] / "config" / "fastdds_loopback.xml")
+os.environ.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", _PROFILE)
+os.environ.setdefault("FASTDDS_DEFAULT_PROFILES_FILE", _PROFILE)
 
-import rclpy
-from oei_advisor_msgs.msg import (
+import rclpy  # noqa: E402
+from oei_advisor_msgs.msg import (  # noqa: E402
     AdvisoryStatus,
     AirData,
     EngineState,
     EngineStatus,
     SpeedAdvisory,
 )
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 
 RECOVERY_LIMIT_S = 1.0
 ROUND_TIMEOUT_S = 2.0
