@@ -10,6 +10,8 @@
   recorder    recorder throughput (small messages flat out; 10 topics x 100 Hz) and loss
   replay      offline replay speed in x real time
   player      player CPU use at rate 1
+  player_timing  the player's send-interval error at rate 1 (p50, p99)
+  fuzz        tools/fuzz_advisor.py: 10,000 malformed inputs against a live node
 """
 
 from __future__ import annotations
@@ -226,6 +228,62 @@ def bench_player() -> None:
            f"{100 * (c1 - c0) / (t1 - t0):.1f} % of one core")
 
 
+def bench_player_timing() -> None:
+    """The player's send intervals at rate 1 against the recorded 20 ms (DDS source stamps):
+    a figure, not a test (a 1 ms p99 bound flaked on loaded machines)."""
+    import rclpy
+    from oei_advisor_msgs.msg import AirData
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.serialization import serialize_message
+
+    from oei_advisor.bag.qos import OfferedQos
+    from oei_advisor.bag.writer import BagWriter
+
+    tmp = Path(tempfile.mkdtemp(prefix="oei_bench_timing_"))
+    bag = tmp / "timing"
+    t0 = 1_800_000_000_000_000_000
+    with BagWriter(bag) as w:
+        w.add_topic("/bench_timing/air", "oei_advisor_msgs/msg/AirData", [OfferedQos()])
+        for i in range(500):
+            w.write("/bench_timing/air", serialize_message(AirData(pressure_altitude_m=float(i))),
+                    t0 + i * 20_000_000)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node("bench_timing", context=ctx)
+    got: dict[int, int] = {}
+    node.create_subscription(
+        AirData, "bench_timing/air",
+        lambda m, info: got.__setitem__(int(m.pressure_altitude_m), info["source_timestamp"]),
+        QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    p = subprocess.Popen([str(BIN / "oei-play"), str(bag), "--delay", "2.0"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    while p.poll() is None:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    for _ in range(20):
+        rclpy.spin_once(node, timeout_sec=0.05)
+    node.destroy_node()
+    rclpy.shutdown(context=ctx)
+    err = np.array([abs(got[i + 1] - got[i] - 20_000_000) * 1e-6 for i in sorted(got)
+                    if i + 1 in got])
+    report("player: send interval error at rate 1 (500 msgs at 50 Hz)",
+           f"p50 {np.median(err):.3f} ms, p99 {np.percentile(err, 99):.3f} ms, "
+           f"{len(got)} of 500 received")
+
+
+def bench_fuzz() -> None:
+    """tools/fuzz_advisor.py with its 10,000 malformed inputs."""
+    import json
+
+    out = subprocess.run([sys.executable, str(ROOT / "tools" / "fuzz_advisor.py"), "--json"],
+                         capture_output=True, text=True, timeout=1800).stdout
+    r = json.loads(out[:out.rindex("}") + 1])
+    report("fuzz: malformed inputs against a live node",
+           f"{r['malformed_inputs']} malformed in {r['rounds']} rounds ({r['wall_s']:.0f} s): "
+           f"VALID-on-invalid {r['valid_on_invalid']}, crashes {r['crashes']}, recovery "
+           f"median {r['recovery_median_s'] * 1e3:.0f} ms, p99 {r['recovery_p99_s'] * 1e3:.0f} "
+           f"ms, max {r['recovery_max_s'] * 1e3:.0f} ms")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seconds", type=float, default=60.0, help="latency run length")
@@ -234,7 +292,8 @@ def main() -> int:
     benches = {"compute": bench_compute, "latency": lambda: bench_latency(args.seconds),
                "latency_on_input": lambda: bench_latency(args.seconds, on_input=True),
                "bridge": bench_bridge, "recorder": bench_recorder, "replay": bench_replay,
-               "player": bench_player}
+               "player": bench_player, "player_timing": bench_player_timing,
+               "fuzz": bench_fuzz}
     for name, fn in benches.items():
         if args.only is None or name in args.only:
             fn()
