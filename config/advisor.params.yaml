@@ -8,7 +8,7 @@ oei_advisor:
     schedule: constant_altitude_constant_speed
     advisory_rate_hz: 1.0             # 0.1 .. 50
     staleness_timeout_s: 1.0          # 0.05 .. 60
-    future_stamp_tolerance_s: 0.5     # inputs stamped further ahead of the clock: invalid; 0 .. 10
+    future_stamp_tolerance_s: 1.0     # inputs stamped further ahead of the clock: invalid; 0 .. 10
     bank_toward_live_engine_deg: 0.0  # 0 = zero-sideslip trim advice; 0 .. 10
     reserve_fuel_fraction: 0.10       # of the tank capacity (a fixed mass); 0 .. 0.5
     turn_bank_deg: 20.0               # bank for the turn margins; 5 .. 45

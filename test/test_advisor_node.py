@@ -20,7 +20,7 @@ from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from ros_harness import LATCHED, SENSOR, Harness, start_process, stop_process
 
-from oei_advisor.nodes.conversions import air_data_to_msg, engine_state_to_msg
+from oei_advisor.ros.conversions import air_data_to_msg, engine_state_to_msg
 
 pytestmark = pytest.mark.dds
 
@@ -192,7 +192,7 @@ def test_use_sim_time() -> None:
     from builtin_interfaces.msg import Time
     from rosgraph_msgs.msg import Clock
 
-    from oei_advisor.nodes.conversions import s_to_stamp
+    from oei_advisor.ros.conversions import s_to_stamp
 
     r = Rig("use_sim_time:=true")
     try:
@@ -304,7 +304,7 @@ def test_stopped_clock_is_invalid() -> None:
     latched; the watchdog publishes INVALID with the reason."""
     from rosgraph_msgs.msg import Clock
 
-    from oei_advisor.nodes.conversions import s_to_stamp
+    from oei_advisor.ros.conversions import s_to_stamp
 
     r = Rig("use_sim_time:=true")
     try:

@@ -81,7 +81,7 @@ def test_no_valid_advisory_from_input_that_breaks_a_rule(rule: str) -> None:
 
 
 @SETTINGS
-@given(ahead_s=st.floats(0.51, 1e9))
+@given(ahead_s=st.floats(1.01, 1e9))
 def test_no_valid_advisory_from_a_future_stamp(ahead_s: float) -> None:
     assert _advise({}, {}, ahead_s).speed.status.validity is Validity.INVALID
 

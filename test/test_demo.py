@@ -11,7 +11,8 @@ from pathlib import Path
 import pytest
 from rosbags.highlevel import AnyReader
 
-from oei_advisor.report.mission_report import KT, analyse
+from oei_advisor.report.mission_report import KT
+from oei_advisor.ros.mission_bag import analyse
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.dds
@@ -57,10 +58,12 @@ def test_shutdown_gives_no_invalid_advisory(demo_out: Path) -> None:
     assert not around, [m.status.reason for m in around]
     in_flight = [m for m in speeds if m.header.stamp.sec > 0 and
                  abs(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 - t0) > 5.0]
-    # on a loaded machine at 10x sim time the node can fall behind its inputs, and then says
-    # they are stale (rightly); nothing else may make an advisory INVALID in this flight
+    # on a loaded machine at 10x sim time the node's /clock can fall behind its inputs or the
+    # inputs behind its clock, and it then says they are ahead or stale (rightly: the clock it
+    # judges them by is skewed); nothing else may make an advisory INVALID in this flight
+    skew = ("is stale", "/clock", "ahead of the advisor's clock")
     invalid = [m.status.reason for m in in_flight if m.status.validity == m.status.INVALID
-               and not all("is stale" in part or "/clock" in part
+               and not all(any(w in part for w in skew)
                            for part in m.status.reason.split("; "))]
     assert not invalid, f"INVALID advisories in flight: {invalid[:5]}"
     assert math.isfinite(s.failure_s)

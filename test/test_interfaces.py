@@ -71,7 +71,7 @@ def test_invalid_fallback_messages_serialise() -> None:
 
     from rclpy.serialization import deserialize_message, serialize_message
 
-    from oei_advisor.nodes.conversions import invalid_msgs
+    from oei_advisor.ros.conversions import invalid_msgs
 
     speed, trim, turn, diag = invalid_msgs("advisory could not be built: boom", 12.5)
     for msg in (speed, trim, turn):            # NaN != NaN: compare what must survive

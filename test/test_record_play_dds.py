@@ -18,7 +18,7 @@ from oei_advisor.bag.qos import OfferedQos
 from oei_advisor.bag.reader import read_bag
 from oei_advisor.bag.writer import BagWriter
 from oei_advisor.cli.bag import main as bag_main
-from oei_advisor.nodes.conversions import stamp_to_s
+from oei_advisor.ros.conversions import stamp_to_s
 
 pytestmark = pytest.mark.dds
 BAGS = Path(__file__).resolve().parents[1] / "bags"

@@ -12,7 +12,7 @@ from rosbags.highlevel import AnyReader
 
 from oei_advisor.bag.qos import KEYS
 from oei_advisor.bag.reader import read_bag
-from oei_advisor.bag.replay import replay
+from oei_advisor.ros.replay import replay
 
 
 def read_ros2_decoded(path: str) -> list:

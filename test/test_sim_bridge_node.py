@@ -13,7 +13,7 @@ from ros_harness import SENSOR, VENV_BIN, Harness, start_process, stop_process
 from rosgraph_msgs.msg import Clock
 from test_sim_flight import _listening_sockets
 
-from oei_advisor.nodes.conversions import stamp_to_s
+from oei_advisor.ros.conversions import stamp_to_s
 
 pytestmark = pytest.mark.dds
 

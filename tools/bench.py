@@ -96,7 +96,7 @@ def bench_latency(seconds: float, on_input: bool = False) -> None:
     sys.path.insert(0, str(ROOT / "test"))
     from advisor_inputs import air, engines
 
-    from oei_advisor.nodes.conversions import air_data_to_msg, engine_state_to_msg, stamp_to_s
+    from oei_advisor.ros.conversions import air_data_to_msg, engine_state_to_msg, stamp_to_s
 
     node_proc = subprocess.Popen([str(BIN / "oei-advisor-node"), "--ros-args", "-p",
                                   "advisory_rate_hz:=50.0", "-p",
@@ -204,7 +204,7 @@ def bench_recorder() -> None:
 
 def bench_replay() -> None:
     from oei_advisor.bag.reader import read_bag
-    from oei_advisor.bag.replay import replay
+    from oei_advisor.ros.replay import replay
 
     bag = read_bag(ROOT / "bags" / "oei_loiter", strict=True)
     t0 = time.perf_counter()

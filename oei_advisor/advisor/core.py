@@ -58,7 +58,9 @@ class AdvisorConfig:
     objective: Objective = Objective.ENDURANCE
     schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED
     staleness_timeout_s: float = 1.0
-    bank_toward_live_engine_rad: float = 0.0      # 0: zero-sideslip trim advice
+    # the bank held toward the live engine in the trim advice; 0: zero-sideslip trim; None:
+    # the model variant's choice (thesis: the aircraft file's bank, corrected: zero sideslip)
+    bank_toward_live_engine_rad: float | None = 0.0
     reserve_fuel_fraction: float | None = None    # of tank capacity; None: the aircraft file's
     future_stamp_tolerance_s: float = DEFAULT_FUTURE_TOLERANCE_S
     turn_bank_rad: float = math.radians(20.0)
@@ -384,6 +386,9 @@ class Advisor:
         if not math.isfinite(mach):
             return None
         bank = self.config.bank_toward_live_engine_rad
+        if bank is None:
+            bank = self.aircraft.limits.bank_toward_live_engine_rad if \
+                self.model.variant.lateral_trim_mode == "bank" else 0.0
         kw: dict = {"zero_sideslip": True} if bank <= 0 or engine_out is EngineOut.NONE else \
             {"bank_rad": engine_out.live_side_sign * bank}
         lf = self.model.level_flight(mach, altitude_m, eng.gross_mass_kg, engine_out, **kw)

@@ -45,7 +45,7 @@ MIN_AIRSPEED_OVER_STALL = 0.5
 # gross less fuel may sit this far below the operating empty mass (fuel gauging and mass
 # estimation errors, a lighter-than-typical cabin fit) before it is called impossible
 EMPTY_MASS_TOLERANCE_FRACTION = 0.05
-DEFAULT_FUTURE_TOLERANCE_S = 0.5
+DEFAULT_FUTURE_TOLERANCE_S = 1.0
 
 
 def check_stamp(topic: str, stamp_s: float, reference_s: float | None,

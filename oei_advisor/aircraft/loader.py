@@ -16,8 +16,9 @@ from typing import Any
 import numpy as np
 import yaml
 
+from oei_advisor.units import KT_TO_MPS
+
 DEFAULT_AIRCRAFT = "b737_300.yaml"
-KT_TO_MPS = 1852.0 / 3600.0
 SIDE_NAMES = ("left", "right")
 
 
@@ -370,6 +371,12 @@ def _section(raw: dict[str, Any], *keys: str) -> Any:
         node = node[key]
         where = f"{where}.{key}" if where else key
     return node
+
+
+def variant_names(path: str | Path | None = None) -> tuple[str, ...]:
+    """The model variants an aircraft file defines (default: the bundled B737-300's): the one
+    list every command line and node offers."""
+    return tuple(load_aircraft(path).variants)
 
 
 def load_aircraft(path: str | Path | None = None) -> Aircraft:

@@ -4,11 +4,13 @@ complete records it finds, and says where and why it stopped."""
 from __future__ import annotations
 
 import struct
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
 from mcap.exceptions import McapError
+from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Footer, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
 from zstandard import ZstdError
@@ -140,6 +142,7 @@ class Bag:
     path: str
     files: list[FileReport]
     messages: list[BagMessage]
+    _by_topic: dict[str, list[BagMessage]] | None = field(default=None, repr=False)
 
     @property
     def intact(self) -> bool:
@@ -154,13 +157,54 @@ class Bag:
         return out
 
     def topic_messages(self, topic: str) -> list[BagMessage]:
-        return [m for m in self.messages if m.topic == topic]
+        """One topic's messages in log-time order (indexed once, not rescanned per call)."""
+        if self._by_topic is None:
+            self._by_topic = {}
+            for m in self.messages:
+                self._by_topic.setdefault(m.topic, []).append(m)
+        return self._by_topic.get(topic, [])
 
     @property
     def duration_s(self) -> float:
         if not self.messages:
             return 0.0
         return (self.messages[-1].log_time_ns - self.messages[0].log_time_ns) * 1e-9
+
+
+def stream_topics(path: str | Path, topics: list[str]) -> Iterator[BagMessage]:
+    """The messages of ``topics`` only, file by file in log-time order, without loading the
+    bag: through the MCAP index (``mcap``'s reader) where a file has one, else by the
+    damage-tolerant scan."""
+    wanted = set(topics)
+    for file in bag_files(path):
+        yield from _indexed(file, wanted) or _scanned(file, wanted)
+
+
+def _indexed(file: Path, topics: set[str]) -> Iterator[BagMessage] | None:
+    with open(file, "rb") as f:
+        try:
+            reader = make_reader(f)
+            summary = reader.get_summary()
+        except (McapError, EOFError, ValueError, struct.error, ZstdError):
+            return None
+        if summary is None or not summary.chunk_indexes:
+            return None
+    return _iter_indexed(file, topics)
+
+
+def _iter_indexed(file: Path, topics: set[str]) -> Iterator[BagMessage]:
+    with open(file, "rb") as f:
+        reader = make_reader(f)
+        for schema, channel, message in reader.iter_messages(topics=list(topics),
+                                                             log_time_order=True):
+            yield BagMessage(channel.topic, schema.name if schema else "", message.data,
+                             message.log_time, message.publish_time)
+
+
+def _scanned(file: Path, topics: set[str]) -> Iterator[BagMessage]:
+    got: list[BagMessage] = []
+    scan_file(file, got)
+    yield from sorted((m for m in got if m.topic in topics), key=lambda m: m.log_time_ns)
 
 
 def metadata_problems(bag: Bag) -> list[str]:

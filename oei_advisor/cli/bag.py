@@ -14,8 +14,10 @@ import argparse
 import sys
 from collections import Counter
 
+from oei_advisor.aircraft.loader import variant_names
 from oei_advisor.bag.reader import Bag, BagError, metadata_problems, read_bag
 from oei_advisor.bag.writer import BagWriter
+from oei_advisor.perf.model import DEFAULT_VARIANT
 
 
 def _damage(bag: Bag) -> list[str]:
@@ -69,7 +71,7 @@ def cmd_recover(args: argparse.Namespace) -> int:
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
-    from oei_advisor.bag.replay import replay
+    from oei_advisor.ros.replay import replay
 
     bag = read_bag(args.bag, strict=True)
     result = replay(bag, variant=args.model)
@@ -120,7 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="Write the replayed advisories to this file as JSON lines.")
     s.add_argument("--json", action="store_true",
                    help="Print the replayed advisories as JSON lines.")
-    s.add_argument("--model", default="corrected", choices=("corrected", "thesis"),
+    s.add_argument("--model", default=DEFAULT_VARIANT, choices=variant_names(),
                    help="The performance model variant.")
     s.set_defaults(func=cmd_replay)
     return p

@@ -28,9 +28,10 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from oei_advisor.cli.mission import run_mission
 from oei_advisor.sim.scenario import load_scenario
+from oei_advisor.units import FT_TO_M, KT_TO_MPS
 
-KT = 1852.0 / 3600.0
-FT = 0.3048
+KT = KT_TO_MPS
+FT = FT_TO_M
 def _default_scenario() -> Path:
     """scenarios/demo_mission.yaml from the source tree, or from share/ on an install."""
     here = Path(__file__).resolve().parents[2] / "scenarios" / "demo_mission.yaml"
@@ -149,7 +150,8 @@ def main(argv: list[str] | None = None) -> int:
     from rich.live import Live
     from rich.table import Table
 
-    from oei_advisor.report.mission_report import analyse, summary_rows, write_report
+    from oei_advisor.report.mission_report import summary_rows, write_report
+    from oei_advisor.ros.mission_bag import analyse
 
     console = Console()
     out = Path(args.out)

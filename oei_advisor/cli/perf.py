@@ -20,12 +20,12 @@ from typing import Any
 
 import numpy as np
 
-from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft
+from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft, variant_names
 from oei_advisor.perf.atmosphere import FT_TO_M, KT_TO_MPS, NM_TO_M
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.point import PointAnalysis, analyse_point
 
-VARIANTS = ("thesis", "corrected")
+VARIANTS = variant_names()
 
 
 def _finite(x: float) -> float | None:

@@ -39,9 +39,10 @@ from rclpy.qos import (
 
 from oei_advisor.advisor.core import Advisor, AdvisorConfig
 from oei_advisor.advisor.perf_factor import MODES as PERF_FACTOR_MODES
-from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft
+from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft, variant_names
 from oei_advisor.nodes.cli_args import node_parser, one_line, split_args
-from oei_advisor.nodes.conversions import (
+from oei_advisor.perf.cruise import Objective, Schedule
+from oei_advisor.ros.conversions import (
     advisories_to_msgs,
     air_data_from_msg,
     diagnostics_to_msg,
@@ -49,7 +50,6 @@ from oei_advisor.nodes.conversions import (
     invalid_msgs,
     s_to_stamp,
 )
-from oei_advisor.perf.cruise import Objective, Schedule
 
 # Latched advisories: a display that starts late gets the last one at once.
 ADVISORY_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
@@ -64,7 +64,6 @@ OBJECTIVES = {"range": Objective.RANGE, "endurance": Objective.ENDURANCE}
 SCHEDULES = {"constant_altitude_constant_speed": Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
              "constant_lift_constant_speed": Schedule.CONSTANT_LIFT_CONSTANT_SPEED,
              "constant_altitude_constant_lift": Schedule.CONSTANT_ALTITUDE_CONSTANT_LIFT}
-VARIANTS = ("corrected", "thesis")
 WATCHDOG_PERIOD_S = 1.0          # steady-clock period of the watchdog
 CLOCK_STOPPED_S = 2.0            # a /clock that has not moved for this long is "stopped"
 
@@ -76,7 +75,8 @@ def _float_range(lo: float, hi: float) -> list[FloatingPointRange]:
 # name -> (default, description, extra descriptor fields)
 PARAMETERS: dict[str, tuple[Any, str, dict]] = {
     "aircraft_file": ("", "aircraft YAML; empty = the bundled B737-300", {"read_only": True}),
-    "model_variant": ("corrected", f"performance model variant: {', '.join(VARIANTS)}",
+    "model_variant": ("corrected", "performance model variant, one the aircraft file defines "
+                      f"(the bundled one: {', '.join(variant_names())})",
                       {"read_only": True}),
     "objective": ("endurance", "advised objective: range | endurance (applies at the next "
                   "advisory)", {}),
@@ -86,7 +86,7 @@ PARAMETERS: dict[str, tuple[Any, str, dict]] = {
                                                              _float_range(0.1, 50.0)}),
     "staleness_timeout_s": (1.0, "inputs older than this make the advisory invalid",
                             {"floating_point_range": _float_range(0.05, 60.0)}),
-    "future_stamp_tolerance_s": (0.5, "inputs stamped further than this ahead of the node's "
+    "future_stamp_tolerance_s": (1.0, "inputs stamped further than this ahead of the node's "
                                  "clock are invalid", {"floating_point_range":
                                                        _float_range(0.0, 10.0)}),
     "bank_toward_live_engine_deg": (0.0, "bank held toward the live engine for the trim advice; "
@@ -115,9 +115,9 @@ class AdvisorNode(Node):
         self.add_on_set_parameters_callback(self._on_set_parameters)
         path = self.get_parameter("aircraft_file").value or None
         variant = self.get_parameter("model_variant").value
-        if variant not in VARIANTS:
-            raise ValueError(f"model_variant must be one of {VARIANTS}, not {variant!r}")
-        self.advisor = Advisor(self._config_from_parameters({}), load_aircraft(path), variant)
+        aircraft = load_aircraft(path)
+        aircraft.variant(variant)             # an unknown variant: AircraftDataError, one line
+        self.advisor = Advisor(self._config_from_parameters({}), aircraft, variant)
         self.frame_id = self.get_parameter("frame_id").value
         self.publish_on_input = bool(self.get_parameter("publish_on_input").value)
         self.pub_speed = self.create_publisher(SpeedAdvisory, "advisor/speed", ADVISORY_QOS)

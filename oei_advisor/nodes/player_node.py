@@ -23,8 +23,8 @@ from rosgraph_msgs.msg import Clock
 from oei_advisor.bag.qos import OfferedQos, to_rclpy
 from oei_advisor.bag.reader import Bag, BagError, read_bag
 from oei_advisor.nodes.cli_args import split_args
-from oei_advisor.nodes.conversions import s_to_stamp
-from oei_advisor.nodes.recorder_node import message_class
+from oei_advisor.ros.conversions import s_to_stamp
+from oei_advisor.ros.message_types import message_class
 
 SPIN_GUARD_S = 0.002     # sleep until this close to a send time, then spin on the clock
 

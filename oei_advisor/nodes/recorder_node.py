@@ -20,7 +20,6 @@ Both are logged as they happen (at most every 5 s per topic), printed at the end
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
 from dataclasses import dataclass
 from typing import Any
@@ -35,6 +34,7 @@ from oei_advisor.bag.msgdefs import MessageDefinitionError
 from oei_advisor.bag.qos import OfferedQos, from_rclpy
 from oei_advisor.bag.writer import BagWriter, SplitPolicy
 from oei_advisor.nodes.cli_args import split_args
+from oei_advisor.ros.message_types import message_class
 
 EXCLUDED_BY_DEFAULT = {"/rosout", "/parameter_events"}
 DISCOVERY_PERIOD_S = 0.25
@@ -51,11 +51,6 @@ class TopicStats:
     last_sequence: int = -1
     last_source_ns: int = 0
     logged_at_s: float = -1e9
-
-
-def message_class(type_name: str) -> Any:
-    package, kind, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{package}.{kind}"), name)
 
 
 def adapted_qos(offers: list[OfferedQos]) -> QoSProfile:

@@ -22,7 +22,6 @@ from oei_advisor_msgs.msg import (
     AirData,
     ControlSurfaces,
     EngineState,
-    EngineStatus,
     SpeedAdvisory,
     TrimAdvisory,
 )
@@ -41,19 +40,23 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
+from oei_advisor.aircraft.loader import load_aircraft
 from oei_advisor.nodes.cli_args import node_parser, one_line, split_args
-from oei_advisor.nodes.conversions import air_data_to_msg, s_to_stamp
+from oei_advisor.ros.conversions import air_data_to_msg, engine_state_to_msg, s_to_stamp
+from oei_advisor.sim.events import apply_event
+from oei_advisor.sim.faults import FaultInjector
 from oei_advisor.sim.flight import SimulatedFlight
 from oei_advisor.sim.jsbsim_model import ENGINE_COUNT, InitialConditions, SimState
 from oei_advisor.sim.scenario import Event, ScenarioClock, ScenarioError, load_scenario
+from oei_advisor.sim.sensors import air_data_sample, engine_state_sample
 
 SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-SIDES = (EngineStatus.SIDE_LEFT, EngineStatus.SIDE_RIGHT)
+# the bank toward the live engine has one home, the aircraft file (thesis §5.3, FAR 25.149)
+OEI_BANK_DEG = math.degrees(load_aircraft().limits.bank_toward_live_engine_rad)
 SPIN_EVERY_PUBLISHES = 5
-FUTURE_STAMP_FAULT_S = 30.0
 
 def _range(lo: float, hi: float) -> dict:
     return {"floating_point_range": [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]}
@@ -70,8 +73,9 @@ PARAMETERS: dict[str, tuple[Any, str, dict]] = {
     "heading_deg": (90.0, "initial true heading", _range(0.0, 360.0)),
     "gross_mass_kg": (60000.0, "initial gross mass", _range(40000.0, 70000.0)),
     "fuel_mass_kg": (10000.0, "initial fuel mass", _range(0.0, 16000.0)),
-    "oei_bank_deg": (5.0, "bank toward the live engine with one engine out (feed-forward in "
-                     "zero_sideslip mode, held in bank mode)", _range(0.0, 10.0)),
+    "oei_bank_deg": (OEI_BANK_DEG, "bank toward the live engine with one engine out "
+                     "(feed-forward in zero_sideslip mode, held in bank mode)",
+                     _range(0.0, 10.0)),
     "lateral_mode": ("zero_sideslip", "OEI lateral mode: zero_sideslip | bank", {}),
     "follow_advisor": (False, "fly the advised speed and bank", {}),
     "scenario_file": ("", "YAML scenario to play; the node exits at its end", {}),
@@ -83,6 +87,7 @@ PARAMETERS: dict[str, tuple[Any, str, dict]] = {
                                _range(0.0, 60.0)),
     "min_subscribers": (1, "how many subscribers each input topic needs before flying "
                         "(with wait_for_subscribers_s)", {}),
+    "frame_id": ("base_link", "frame_id of the published headers", {"read_only": True}),
 }
 
 class SimBridgeNode(Node):
@@ -126,8 +131,9 @@ class SimBridgeNode(Node):
         self.advised_tas_mps = float("nan")
         self.advised_bank_rad = float("nan")
         self.advised_altitude_m = float("nan")
-        self.faults: dict[str, float] = {}          # kind -> sim time it ends
-        self.frozen_air: AirData | None = None
+        self.faults = FaultInjector()
+        self.frame_id = str(p("frame_id"))
+        self.engine_sides = load_aircraft().propulsion.engine_sides
         self.get_logger().info(
             f"JSBSim 737 at {ic.altitude_m:.0f} m, gross {ic.gross_mass_kg:.0f} kg, "
             f"real_time_factor {self.rtf:g}" +
@@ -159,24 +165,12 @@ class SimBridgeNode(Node):
 
     def _apply(self, event: Event) -> None:
         self.get_logger().info(f"scenario: {event.describe()}")
-        f = self.flight
-        if event.kind == "fail_engine":
-            f.fail_engine(event.value, True)
-        elif event.kind == "restore_engine":
-            f.fail_engine(event.value, False)
-        elif event.kind == "turn":
-            f.start_turn(event.value["heading_change_rad"], event.value["bank_rad"])
-        elif event.kind == "set_speed":
-            f.targets.tas_mps = event.value
-        elif event.kind == "set_altitude":
-            f.targets.altitude_m = event.value
-        elif event.kind == "follow_advisor":
-            self.follow_advisor = event.value
-        elif event.kind == "set_objective":
-            self._set_advisor_objective(event.value)
-        elif event.kind == "inject_fault":
-            self.faults[event.value["kind"]] = self.flight.time_s + event.value["duration_s"]
-        elif event.kind == "end":
+        outcome = apply_event(event, self.flight, self.faults)
+        if outcome.follow_advisor is not None:
+            self.follow_advisor = outcome.follow_advisor
+        if outcome.set_objective is not None:
+            self._set_advisor_objective(outcome.set_objective)
+        if outcome.end:
             self.finished = True
 
     def _set_advisor_objective(self, objective: str) -> None:
@@ -192,46 +186,16 @@ class SimBridgeNode(Node):
     def stamp(self) -> float:
         return self.epoch_s + self.flight.time_s
 
-    def _fault(self, kind: str) -> bool:
-        end = self.faults.get(kind)
-        if end is None:
-            return False
-        if self.flight.time_s >= end:
-            del self.faults[kind]
-            return False
-        return True
-
     def publish(self, s: SimState) -> None:
-        stamp = s_to_stamp(self.stamp())
-        self.pub_clock.publish(Clock(clock=stamp))
-        air = air_data_to_msg(s, stamp_s=self.stamp())
-        if self._fault("nan_mach"):
-            air.mach = float("nan")
-        if self._fault("future_stamp"):                    # a sensor with a bad clock
-            air.header.stamp = s_to_stamp(self.stamp() + FUTURE_STAMP_FAULT_S)
-        if self._fault("stale_air_data"):
-            self.frozen_air = self.frozen_air or air       # the sensor repeats an old sample
-            air = self.frozen_air
-        else:
-            self.frozen_air = None
-        if not self._fault("dropout"):
-            self.pub_air.publish(air)
-        eng = EngineState()
-        eng.header.stamp, eng.header.frame_id = stamp, "base_link"
-        eng.engines = [EngineStatus(index=i, side=SIDES[i], running=e.running,
-                                    n1_fraction=e.n1_fraction, fuel_flow_kgps=e.fuel_flow_kgps,
-                                    thrust_n=e.thrust_n, windmilling=not e.running)
-                       for i, e in enumerate(s.engines)]
-        eng.fuel_mass_kg = s.fuel_mass_kg
-        eng.gross_mass_kg = s.gross_mass_kg
-        if self._fault("inf_mass"):
-            eng.gross_mass_kg = float("inf")
-        if self._fault("mass_below_empty"):                # a mass-estimate glitch
-            eng.gross_mass_kg = 10_000.0
-        if self._fault("engine_contradiction"):
-            eng.engines[1].running = not eng.engines[1].running
-        if not self._fault("dropout"):
-            self.pub_eng.publish(eng)
+        """The sample as the (possibly faulty) sensors report it, then the controls."""
+        now = self.stamp()
+        self.pub_clock.publish(Clock(clock=s_to_stamp(now)))
+        air, eng = self.faults.apply(self.flight.time_s, air_data_sample(s, now),
+                                     engine_state_sample(s, now, self.engine_sides))
+        if air is not None:
+            self.pub_air.publish(air_data_to_msg(air, self.frame_id))
+        if eng is not None:
+            self.pub_eng.publish(engine_state_to_msg(eng, self.frame_id))
         cmd = self.flight.last_commands
         ctl = ControlSurfaces(rudder_rad=s.rudder_rad, aileron_rad=s.aileron_rad,
                               elevator_rad=s.elevator_rad,
@@ -239,7 +203,7 @@ class SimBridgeNode(Node):
                                                  (cmd.throttle if cmd else 0.0)
                                                  for i in range(ENGINE_COUNT)],
                               commanded_bank_rad=self.flight.autopilot.bank_command_rad)
-        ctl.header.stamp, ctl.header.frame_id = stamp, "base_link"
+        ctl.header.stamp, ctl.header.frame_id = s_to_stamp(now), self.frame_id
         self.pub_ctl.publish(ctl)
 
     def _follow(self) -> None:

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from oei_advisor.units import FT_TO_M, KT_TO_MPS, NM_TO_M  # noqa: F401 - re-exported
+
 G0_MPS2 = 9.80665
 R_AIR_JPKGK = 287.05287
 GAMMA_AIR = 1.4
@@ -18,9 +20,6 @@ LAPSE_KPM = -0.0065
 TROPOPAUSE_M = 11_000.0
 T_TROPOPAUSE_K = T0_K + LAPSE_KPM * TROPOPAUSE_M
 P_TROPOPAUSE_PA = P0_PA * (T_TROPOPAUSE_K / T0_K) ** (-G0_MPS2 / (LAPSE_KPM * R_AIR_JPKGK))
-FT_TO_M = 0.3048
-KT_TO_MPS = 1852.0 / 3600.0
-NM_TO_M = 1852.0
 
 
 @dataclass(frozen=True)

@@ -7,30 +7,20 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
-from oei_advisor_msgs.msg import (
-    AdvisoryStatus,
-    AirData,
-    ControlSurfaces,
-    EngineState,
-    SpeedAdvisory,
-    TrimAdvisory,
-    TurnAdvisory,
-)
-from rclpy.serialization import deserialize_message
 
+from oei_advisor.advisor.core import Validity
+from oei_advisor.aircraft.loader import load_aircraft, reserve_fuel_kg
 from oei_advisor.bag.completeness import completeness
-from oei_advisor.bag.reader import Bag, read_bag
-from oei_advisor.nodes.conversions import stamp_to_s
+from oei_advisor.perf.cruise import Objective
+from oei_advisor.timebase import stamp_to_s
+from oei_advisor.units import FT_TO_M, KT_TO_MPS, NM_TO_M
 
-KT = 1852.0 / 3600.0
+KT = KT_TO_MPS
 SIDE_NAMES = {0: "LEFT", 1: "RIGHT", 2: "EITHER", 3: "NONE"}
-INVALID = AdvisoryStatus.INVALID
-
-
-def _series(bag: Bag, topic: str, cls: type) -> list:
-    return [deserialize_message(m.data, cls) for m in bag.topic_messages(topic)]
+INVALID = Validity.INVALID.value
 
 
 @dataclass
@@ -88,56 +78,103 @@ def _mean(values: list[float]) -> float:
     return float(np.mean(vals)) if vals else float("nan")
 
 
-def analyse(bag_path: str | Path, endurance_window_s: tuple[float, float] | None = None,
-            range_window_s: float = 80.0, reserve_fraction: float = 0.10) -> MissionSummary:
-    """Read a mission bag back. The achieved endurance is the fuel above the advisor's reserve
-    (``reserve_fraction`` of the aircraft's tank capacity) over the measured fuel flow."""
-    from oei_advisor.aircraft.loader import load_aircraft
+@dataclass(frozen=True)
+class MissionData:
+    """A mission's messages by topic (decoded, in log-time order): air_data, engine_state,
+    sim/control_surfaces and the three advisories. Anything with the messages' fields will do:
+    this module imports no ROS."""
 
-    reserve_kg = reserve_fraction * load_aircraft().mass.fuel_capacity_kg
-    bag = read_bag(bag_path)
-    air = _series(bag, "/air_data", AirData)
-    eng = _series(bag, "/engine_state", EngineState)
-    ctl = _series(bag, "/sim/control_surfaces", ControlSurfaces)
-    spd = _series(bag, "/advisor/speed", SpeedAdvisory)
-    trim = _series(bag, "/advisor/trim", TrimAdvisory)
-    turn = _series(bag, "/advisor/turn", TurnAdvisory)
-    if not air or not eng:
+    air: list[Any]
+    eng: list[Any]
+    ctl: list[Any]
+    spd: list[Any]
+    trim: list[Any]
+    turn: list[Any]
+
+
+def analyse_mission(data: MissionData, bag_path: str | Path = "",
+                    endurance_window_s: tuple[float, float] | None = None,
+                    range_window_s: float = 80.0,
+                    reserve_fraction: float | None = None) -> MissionSummary:
+    """What the mission's bag says, in named steps. The achieved endurance is the fuel above
+    the advisor's reserve (:func:`oei_advisor.aircraft.loader.reserve_fuel_kg`) over the
+    measured fuel flow."""
+    if not data.air or not data.eng:
         raise ValueError(f"{bag_path}: no air_data / engine_state to analyse")
-    t0 = stamp_to_s(air[0].header.stamp)
-    ts = lambda m: stamp_to_s(m.header.stamp) - t0  # noqa: E731
-    t_air = np.array([ts(a) for a in air])
+    t0 = stamp_to_s(data.air[0].header.stamp)
+    clock = _Clock(t0)
+    t_air = np.array([clock(a) for a in data.air])
     summary = MissionSummary(duration_s=float(t_air[-1]))
     summary.input_completeness = completeness(
-        bag_path, "/air_data", np.array([stamp_to_s(a.header.stamp) for a in air])).describe()
-    # failure and detection
-    down = next((e for e in eng if any(not s.running for s in e.engines)), None)
-    if down is not None:
-        summary.failure_s = ts(down)
-        # the first usable (not INVALID) one-engine advisory made from inputs at or after the
-        # failure sample; timed on the inputs' clock, with the node's publication lag apart
-        seen = next((s for s in spd if s.operative_engine_count == 1 and
-                     s.status.validity != INVALID and ts(s) >= summary.failure_s - 1e-6), None)
-        if seen is not None:
-            summary.detection_delay_s = ts(seen) - summary.failure_s
-            summary.detection_publish_lag_s = stamp_to_s(seen.computed_at) - \
-                stamp_to_s(seen.header.stamp)
-    switch = next((s for s in spd if s.objective == 0 and s.operative_engine_count == 1 and
-                   s.status.validity != INVALID), None)
-    if switch is not None:
-        summary.range_switch_s = ts(switch)
-        leg = [s.perf_factor for s in spd if ts(s) >= ts(switch) and s.objective == 0]
-        summary.perf_factor_range_leg_change = max(abs(f - switch.perf_factor) for f in leg)
-    oei_sides = [SIDE_NAMES[t.preferred_side] for t in turn
-                 if t.status.validity != INVALID and t.preferred_side in (0, 1)]
-    if oei_sides:
-        summary.advised_turn_side = max(set(oei_sides), key=oei_sides.count)
-    summary.invalid_advisories = sum(1 for s in spd if s.status.validity == INVALID)
-    summary.perf_factor_final = spd[-1].perf_factor if spd else float("nan")
-    # windows: the settled endurance leg before the first turn, and the end (range leg)
-    roll = np.array([a.roll_rad for a in air])
+        bag_path, "/air_data", t_air + t0).describe()
+    _failure_and_detection(summary, data, clock)
+    _range_switch(summary, data, clock)
+    _advisory_figures(summary, data)
+    roll = np.array([a.roll_rad for a in data.air])
     turning = np.abs(roll) > math.radians(10)
     first_turn = float(t_air[np.argmax(turning)]) if turning.any() else summary.duration_s
+    reserve_kg = reserve_fuel_kg(load_aircraft().mass, reserve_fraction)
+    summary.windows = [_window_figures(w, data, clock, reserve_kg) for w in
+                       _windows(summary, first_turn, endurance_window_s, range_window_s)]
+    summary.turns = _turns(data, clock, t_air, roll, turning)
+    summary.turn_verdict = _turn_verdict(summary)
+    summary.series = _series(data, clock, t_air, roll)
+    return summary
+
+
+class _Clock:
+    """Seconds of a message's header stamp from the first air_data sample."""
+
+    def __init__(self, t0: float) -> None:
+        self.t0 = t0
+
+    def __call__(self, m: Any) -> float:
+        return stamp_to_s(m.header.stamp) - self.t0
+
+
+def _failure_and_detection(summary: MissionSummary, data: MissionData, ts: _Clock) -> None:
+    """The first sample with an engine down, and the first usable (not INVALID) one-engine
+    advisory made from inputs at or after it: timed on the inputs' clock, with the node's
+    publication lag apart."""
+    down = next((e for e in data.eng if any(not s.running for s in e.engines)), None)
+    if down is None:
+        return
+    summary.failure_s = ts(down)
+    seen = next((s for s in data.spd if s.operative_engine_count == 1 and
+                 s.status.validity != INVALID and ts(s) >= summary.failure_s - 1e-6), None)
+    if seen is not None:
+        summary.detection_delay_s = ts(seen) - summary.failure_s
+        summary.detection_publish_lag_s = stamp_to_s(seen.computed_at) - \
+            stamp_to_s(seen.header.stamp)
+
+
+def _range_switch(summary: MissionSummary, data: MissionData, ts: _Clock) -> None:
+    """When the objective became range (one engine out), and how far the perf factor moved
+    after it."""
+    switch = next((s for s in data.spd if s.objective == Objective.RANGE.value and
+                   s.operative_engine_count == 1 and s.status.validity != INVALID), None)
+    if switch is None:
+        return
+    summary.range_switch_s = ts(switch)
+    leg = [s.perf_factor for s in data.spd
+           if ts(s) >= ts(switch) and s.objective == Objective.RANGE.value]
+    summary.perf_factor_range_leg_change = max(abs(f - switch.perf_factor) for f in leg)
+
+
+def _advisory_figures(summary: MissionSummary, data: MissionData) -> None:
+    sides = [SIDE_NAMES[t.preferred_side] for t in data.turn
+             if t.status.validity != INVALID and t.preferred_side in (0, 1)]
+    if sides:
+        summary.advised_turn_side = max(set(sides), key=sides.count)
+    summary.invalid_advisories = sum(1 for s in data.spd if s.status.validity == INVALID)
+    summary.perf_factor_final = data.spd[-1].perf_factor if data.spd else float("nan")
+
+
+def _windows(summary: MissionSummary, first_turn: float,
+             endurance_window_s: tuple[float, float] | None, range_window_s: float
+             ) -> list[Window]:
+    """The settled endurance leg (70 s after the failure to before the first turn or the
+    switch to range) and the final leg."""
     if endurance_window_s is None and math.isfinite(summary.failure_s):
         end = min(first_turn, summary.range_switch_s) if math.isfinite(
             summary.range_switch_s) else first_turn
@@ -146,59 +183,79 @@ def analyse(bag_path: str | Path, endurance_window_s: tuple[float, float] | None
     if endurance_window_s and endurance_window_s[1] > endurance_window_s[0]:
         windows.append(Window("endurance leg", *endurance_window_s))
     windows.append(Window("final leg", summary.duration_s - range_window_s, summary.duration_s))
-    for w in windows:
-        inside = lambda m, w=w: w.start_s <= ts(m) <= w.end_s  # noqa: E731
-        a_w = [a for a in air if inside(a)]
-        e_w = [e for e in eng if inside(e)]
-        s_w = [s for s in spd if inside(s) and s.status.validity != INVALID]
-        t_w = [t for t in trim if inside(t) and t.status.validity != INVALID]
-        c_w = [c for c in ctl if inside(c)]
-        w.flown_tas_mps = _mean([a.true_airspeed_mps for a in a_w])
-        w.advised_tas_mps = _mean([s.target_tas_mps for s in s_w])
-        # predicted (model x perf factor) and achieved (measured burn) at the window's end:
-        # the endurance on the fuel then left above the reserve, and the specific range
-        ff = _mean([sum(x.fuel_flow_kgps for x in e.engines) for e in e_w])
-        usable = _mean([e.fuel_mass_kg for e in e_w[-1:]]) - reserve_kg
-        w.achieved_endurance_s = usable / ff if ff > 0 else float("nan")
-        w.achieved_sr_mpkg = w.flown_tas_mps / ff if ff > 0 else float("nan")
-        last = s_w[-1:]
-        w.predicted_endurance_s = _mean([s.best_endurance_endurance_s if s.objective == 1 else
-                                         s.best_range_endurance_s for s in last])
-        w.predicted_sr_mpkg = _mean([s.best_endurance_specific_range_mpkg if s.objective == 1
-                                     else s.best_range_specific_range_mpkg for s in last])
-        w.advised_rudder_rad = _mean([t.present.rudder_rad for t in t_w])
-        w.advised_aileron_rad = _mean([t.present.aileron_rad for t in t_w])
-        w.used_rudder_rad = _mean([c.rudder_rad for c in c_w])
-        w.used_aileron_rad = _mean([c.aileron_rad for c in c_w])
-    summary.windows = windows
-    # turns as flown
+    return windows
+
+
+def _window_figures(w: Window, data: MissionData, ts: _Clock, reserve_kg: float) -> Window:
+    """Flown against advised in one window: speed, endurance, specific range, controls."""
+    inside = lambda m: w.start_s <= ts(m) <= w.end_s  # noqa: E731
+    a_w = [a for a in data.air if inside(a)]
+    e_w = [e for e in data.eng if inside(e)]
+    s_w = [s for s in data.spd if inside(s) and s.status.validity != INVALID]
+    t_w = [t for t in data.trim if inside(t) and t.status.validity != INVALID]
+    c_w = [c for c in data.ctl if inside(c)]
+    w.flown_tas_mps = _mean([a.true_airspeed_mps for a in a_w])
+    w.advised_tas_mps = _mean([s.target_tas_mps for s in s_w])
+    # predicted (model x perf factor) and achieved (measured burn) at the window's end:
+    # the endurance on the fuel then left above the reserve, and the specific range
+    ff = _mean([sum(x.fuel_flow_kgps for x in e.engines) for e in e_w])
+    usable = _mean([e.fuel_mass_kg for e in e_w[-1:]]) - reserve_kg
+    w.achieved_endurance_s = usable / ff if ff > 0 else float("nan")
+    w.achieved_sr_mpkg = w.flown_tas_mps / ff if ff > 0 else float("nan")
+    endurance = Objective.ENDURANCE.value
+    last = s_w[-1:]
+    w.predicted_endurance_s = _mean([s.best_endurance_endurance_s if s.objective == endurance
+                                     else s.best_range_endurance_s for s in last])
+    w.predicted_sr_mpkg = _mean([s.best_endurance_specific_range_mpkg
+                                 if s.objective == endurance
+                                 else s.best_range_specific_range_mpkg for s in last])
+    w.advised_rudder_rad = _mean([t.present.rudder_rad for t in t_w])
+    w.advised_aileron_rad = _mean([t.present.aileron_rad for t in t_w])
+    w.used_rudder_rad = _mean([c.rudder_rad for c in c_w])
+    w.used_aileron_rad = _mean([c.aileron_rad for c in c_w])
+    return w
+
+
+def _turns(data: MissionData, ts: _Clock, t_air: np.ndarray, roll: np.ndarray,
+           turning: np.ndarray) -> list[TurnRecord]:
+    """Each turn as flown (|bank| > 10°): its side, time, peak controls, altitude change."""
     edges = np.flatnonzero(np.diff(turning.astype(int)))
-    starts = [i + 1 for i in edges if turning[i + 1]]
-    for i0 in starts:
-        i1 = i0 + int(np.argmax(~turning[i0:])) if (~turning[i0:]).any() else len(air) - 1
+    records = []
+    for i0 in [i + 1 for i in edges if turning[i + 1]]:
+        i1 = i0 + int(np.argmax(~turning[i0:])) if (~turning[i0:]).any() else len(data.air) - 1
         seg_t = (t_air[i0], t_air[i1])
-        c_seg = [c for c in ctl if seg_t[0] <= ts(c) <= seg_t[1]]
+        c_seg = [c for c in data.ctl if seg_t[0] <= ts(c) <= seg_t[1]]
         side = "LEFT" if roll[i0:i1].mean() < 0 else "RIGHT"
-        summary.turns.append(TurnRecord(
+        records.append(TurnRecord(
             side, float(seg_t[0]), float(seg_t[1]),
             max((abs(c.rudder_rad) for c in c_seg), default=float("nan")),
             max((abs(c.aileron_rad) for c in c_seg), default=float("nan")),
-            air[i1].pressure_altitude_m - air[i0].pressure_altitude_m))
+            data.air[i1].pressure_altitude_m - data.air[i0].pressure_altitude_m))
+    return records
+
+
+def _turn_verdict(summary: MissionSummary) -> str:
     by_side = {t.side: t for t in summary.turns}
-    if "LEFT" in by_side and "RIGHT" in by_side:
-        left, right = by_side["LEFT"], by_side["RIGHT"]
-        easier = "LEFT" if left.max_aileron_rad + left.max_rudder_rad < \
-            right.max_aileron_rad + right.max_rudder_rad else "RIGHT"
-        summary.turn_verdict = (
-            f"advised {summary.advised_turn_side or '?'}; as flown, the {easier} turn needed "
+    if "LEFT" not in by_side or "RIGHT" not in by_side:
+        return ""
+    left, right = by_side["LEFT"], by_side["RIGHT"]
+    easier = "LEFT" if left.max_aileron_rad + left.max_rudder_rad < \
+        right.max_aileron_rad + right.max_rudder_rad else "RIGHT"
+    return (f"advised {summary.advised_turn_side or '?'}; as flown, the {easier} turn needed "
             f"less control (rudder {math.degrees(by_side[easier].max_rudder_rad):.1f}°, aileron "
             f"{math.degrees(by_side[easier].max_aileron_rad):.1f}° at most)")
-    summary.series = {
+
+
+def _series(data: MissionData, ts: _Clock, t_air: np.ndarray, roll: np.ndarray
+            ) -> dict[str, np.ndarray]:
+    """The time series for the plots (sim seconds from the first input)."""
+    spd, trim, ctl = data.spd, data.trim, data.ctl
+    return {
         "t_s": t_air,
-        "altitude_m": np.array([a.pressure_altitude_m for a in air]),
-        "tas_mps": np.array([a.true_airspeed_mps for a in air]),
+        "altitude_m": np.array([a.pressure_altitude_m for a in data.air]),
+        "tas_mps": np.array([a.true_airspeed_mps for a in data.air]),
         "roll_rad": roll,
-        "adv_t_s": np.array([stamp_to_s(s.computed_at) - t0 for s in spd]),
+        "adv_t_s": np.array([stamp_to_s(s.computed_at) - ts.t0 for s in spd]),
         "target_tas_mps": np.array([s.target_tas_mps for s in spd]),
         "best_endurance_tas_mps": np.array([s.best_endurance_tas_mps for s in spd]),
         "best_range_tas_mps": np.array([s.best_range_tas_mps for s in spd]),
@@ -210,7 +267,6 @@ def analyse(bag_path: str | Path, endurance_window_s: tuple[float, float] | None
         "used_rudder_rad": np.array([c.rudder_rad for c in ctl]),
         "used_aileron_rad": np.array([c.aileron_rad for c in ctl]),
     }
-    return summary
 
 
 def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
@@ -231,7 +287,7 @@ def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
             (f"{p}: predicted / achieved endurance",
              f"{w.predicted_endurance_s / 3600:.2f} / {w.achieved_endurance_s / 3600:.2f} h"),
             (f"{p}: predicted / achieved specific range",
-             f"{w.predicted_sr_mpkg / 1852:.4f} / {w.achieved_sr_mpkg / 1852:.4f} nm/kg"),
+             f"{w.predicted_sr_mpkg / NM_TO_M:.4f} / {w.achieved_sr_mpkg / NM_TO_M:.4f} nm/kg"),
             (f"{p}: rudder advised / used",
              f"{math.degrees(w.advised_rudder_rad):+.2f}° / "
              f"{math.degrees(w.used_rudder_rad):+.2f}°"),
@@ -242,7 +298,7 @@ def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
         rows.append((f"{t.side.lower()} turn at {t.start_s:.0f} s",
                      f"max rudder {math.degrees(t.max_rudder_rad):.1f}°, max aileron "
                      f"{math.degrees(t.max_aileron_rad):.1f}°, altitude "
-                     f"{t.altitude_change_m / 0.3048:+.0f} ft"))
+                     f"{t.altitude_change_m / FT_TO_M:+.0f} ft"))
     if s.turn_verdict:
         rows.append(("turn-side verdict", s.turn_verdict))
     return rows
@@ -260,7 +316,7 @@ def write_report(s: MissionSummary, out_dir: str | Path, title: str = "OEI demo 
     d = s.series
     figs = []
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
-    a1.plot(d["t_s"], d["altitude_m"] / 0.3048)
+    a1.plot(d["t_s"], d["altitude_m"] / FT_TO_M)
     a1.set(ylabel="pressure altitude (ft)", title="altitude")
     a2.plot(d["t_s"], d["tas_mps"] / KT, label="flown TAS")
     a2.plot(d["adv_t_s"], d["target_tas_mps"] / KT, label="advised target")

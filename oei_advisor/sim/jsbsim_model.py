@@ -32,10 +32,9 @@ from oei_advisor.perf.atmosphere import (
     T_TROPOPAUSE_K,
     TROPOPAUSE_M,
 )
+from oei_advisor.units import FT_TO_M, KT_TO_MPS
 
 LB_TO_KG = 0.45359237
-FT_TO_M = 0.3048
-KT_TO_MPS = 1852.0 / 3600.0
 PSF_TO_PA = 47.880258889
 RANKINE_TO_K = 5.0 / 9.0
 SLUGFT3_TO_KGM3 = 515.378818

@@ -13,7 +13,8 @@ Keys carry their unit; ``_ft``, ``_deg`` and ``_kt`` are converted to SI on load
 are written by people). Event kinds: fail_engine, restore_engine (left | right | index),
 set_objective (range | endurance), turn, set_speed (tas_mps or tas_kt), set_altitude (m or ft),
 follow_advisor (bool), inject_fault ({kind: nan_mach | dropout | stale_air_data | inf_mass |
-future_stamp | mass_below_empty | engine_contradiction, duration_s}), end.
+future_stamp | mass_below_empty | engine_contradiction, duration_s, engine (for
+engine_contradiction; default right)}), end.
 """
 
 from __future__ import annotations
@@ -26,9 +27,8 @@ from typing import Any
 import yaml
 
 from oei_advisor.sim.jsbsim_model import InitialConditions
+from oei_advisor.units import FT_TO_M, KT_TO_MPS
 
-FT_TO_M = 0.3048
-KT_TO_MPS = 1852.0 / 3600.0
 EVENT_KINDS = ("fail_engine", "restore_engine", "set_objective", "turn", "set_speed",
                "set_altitude", "follow_advisor", "inject_fault", "end")
 # sensor faults the bridge can inject into what it publishes (the aircraft flies on)
@@ -149,14 +149,15 @@ def _fault(value: Any, where: str) -> dict[str, Any]:
     value = _mapping(value, f"{where}.inject_fault")
     if value.get("kind") not in FAULT_KINDS:
         raise ScenarioError(f"{where}: inject_fault needs kind in {FAULT_KINDS}")
-    unknown = set(value) - {"kind", "duration_s"}
+    unknown = set(value) - {"kind", "duration_s", "engine"}
     if unknown:
         raise ScenarioError(f"{where}: inject_fault has unknown key(s) {sorted(unknown)}")
     duration = _number(value.get("duration_s", 5.0), f"{where}.inject_fault.duration_s")
     if not 0 < duration <= MAX_FAULT_S:
         raise ScenarioError(f"{where}: inject_fault duration_s = {duration:g} s is outside "
                             f"(0, {MAX_FAULT_S:g}] s")
-    return {"kind": value["kind"], "duration_s": duration}
+    engine = _engine(value.get("engine", "right"), f"{where}.inject_fault.engine")
+    return {"kind": value["kind"], "duration_s": duration, "engine": engine}
 
 
 def _event(raw: Any, i: int) -> Event:

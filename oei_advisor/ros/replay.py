@@ -25,13 +25,13 @@ from rclpy.serialization import deserialize_message
 
 from oei_advisor.advisor.core import Advisor, AdvisorConfig
 from oei_advisor.bag.reader import Bag
-from oei_advisor.nodes.conversions import (
+from oei_advisor.perf.cruise import Objective, Schedule
+from oei_advisor.ros.conversions import (
     advisories_to_msgs,
     air_data_from_msg,
     engine_state_from_msg,
     stamp_to_s,
 )
-from oei_advisor.perf.cruise import Objective, Schedule
 
 INVALID = AdvisoryStatus.INVALID
 # (field, absolute tolerance, relative tolerance); NaN must match NaN
