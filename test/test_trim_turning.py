@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from oei_advisor.advisor.turn_advice import preferred_turn
 from oei_advisor.perf.atmosphere import FT_TO_M
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.trim import (
@@ -18,7 +19,7 @@ from oei_advisor.perf.trim import (
     max_sideslip_rad,
     rudder_for_sideslip_rad,
 )
-from oei_advisor.perf.turning import TurnSide, coordinated_turn_controls, preferred_turn
+from oei_advisor.perf.turning import TurnSide, coordinated_turn_controls
 
 H10 = 10000 * FT_TO_M
 

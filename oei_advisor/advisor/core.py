@@ -16,7 +16,7 @@ import math
 from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 
-from oei_advisor.advisor.engine_health import (
+from oei_advisor.advisor.engine_out import (
     EngineAssessment,
     EngineMemory,
     assess_engines,
@@ -32,13 +32,14 @@ from oei_advisor.advisor.input_checks import (
 )
 from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput
 from oei_advisor.advisor.perf_factor import FuelSample, PerfFactorEstimator
+from oei_advisor.advisor.turn_advice import TurnRecommendation, recommend_turn
 from oei_advisor.aircraft.loader import Aircraft, load_aircraft, usable_fuel_kg
 from oei_advisor.perf.atmosphere import cas_from_mach, isa
 from oei_advisor.perf.cruise import Objective, Optimum, Schedule
-from oei_advisor.perf.envelope import stall_tas_mps
+from oei_advisor.perf.envelope import best_glide_tas_mps, stall_tas_mps
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.point import PointAnalysis, TrimState, analyse_point, trim_state
-from oei_advisor.perf.turning import TurnRecommendation, TurnSide
+from oei_advisor.perf.turning import TurnSide
 
 
 class Validity(enum.IntEnum):
@@ -309,7 +310,8 @@ class Advisor:
         assert isinstance(air, AirDataInput) and isinstance(eng, EngineStateInput)
         assert assessment is not None
         if assessment.all_out:
-            glide = self._best_glide_tas(air, eng)
+            glide = best_glide_tas_mps(self.model, air.pressure_altitude_m, air.mach,
+                                       eng.gross_mass_kg)
             reason = (f"both engines out: no powered advisory; best glide {glide:.0f} m/s TAS "
                       f"(clean, both windmilling)")
             adv = self._invalid(now_s, stamp, reason, operative, diagnostics, None, pf)
@@ -394,14 +396,6 @@ class Advisor:
         lf = self.model.level_flight(mach, altitude_m, eng.gross_mass_kg, engine_out, **kw)
         return trim_state(self.model, lf)
 
-    def _best_glide_tas(self, air: AirDataInput, eng: EngineStateInput) -> float:
-        a = self.aircraft.aero
-        atm = isa(air.pressure_altitude_m)
-        cd0 = a.cd0_clean + 2 * float(self.model.aero.windmilling_drag_coefficient(air.mach))
-        cl = math.sqrt(cd0 / a.k_induced_clean)
-        w = eng.gross_mass_kg * 9.80665
-        return math.sqrt(2 * w / (float(atm.density_kgpm3) * self.model.wing_area_m2 * cl))
-
     def _target(self, point: PointAnalysis, assessment: EngineAssessment, notes: list[str]
                 ) -> tuple[float, float, Validity]:
         """The advised Mach, the altitude it applies at, and the validity so far."""
@@ -454,7 +448,7 @@ class Advisor:
         speed = self._speed_advice(stamp, status, point, shutdown, assessment, target_mach,
                                    target_alt, pf)
         trim = self._trim_advice(stamp, air, eng, engine_out, target_mach, target_alt)
-        rec = point.turn
+        rec = recommend_turn(point.turn_margins)
         turn_status = Status(Validity.VALID, rec.reason) if rec.preferred is not TurnSide.NONE \
             else Status(Validity.DEGRADED, rec.reason)
         turn = TurnAdvice(stamp, turn_status, rec)

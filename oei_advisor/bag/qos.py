@@ -58,28 +58,3 @@ def parse_profiles(text: str) -> list[OfferedQos]:
         out.append(OfferedQos(get("reliability", "reliable"), get("durability", "volatile"),
                               get("history", "keep_last"), int(item.get("depth", 10) or 10)))
     return out
-
-
-def from_rclpy(profile: Any) -> OfferedQos:
-    """An rclpy QoSProfile as rosbag2 records it."""
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, ReliabilityPolicy
-
-    return OfferedQos(
-        "best_effort" if profile.reliability == ReliabilityPolicy.BEST_EFFORT else "reliable",
-        "transient_local" if profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
-        else "volatile",
-        "keep_all" if profile.history == HistoryPolicy.KEEP_ALL else "keep_last",
-        int(profile.depth or 0))
-
-
-def to_rclpy(profile: OfferedQos) -> Any:
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-
-    return QoSProfile(
-        depth=max(profile.depth, 1),
-        history=HistoryPolicy.KEEP_ALL if profile.history == "keep_all" else
-        HistoryPolicy.KEEP_LAST,
-        reliability=ReliabilityPolicy.BEST_EFFORT if profile.reliability == "best_effort"
-        else ReliabilityPolicy.RELIABLE,
-        durability=DurabilityPolicy.TRANSIENT_LOCAL if profile.latched else
-        DurabilityPolicy.VOLATILE)

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from oei_advisor.advisor.turn_advice import recommend_turn
 from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft, variant_names
 from oei_advisor.perf.atmosphere import FT_TO_M, KT_TO_MPS, NM_TO_M
 from oei_advisor.perf.model import EngineOut, PerformanceModel
@@ -95,7 +96,7 @@ def point_dict(p: PointAnalysis) -> dict[str, Any]:
                      "specific_range_mpkg": opt.specific_range_mpkg,
                      "fuel_flow_kgps": opt.fuel_flow_kgps, "on_envelope_bound": opt.bound_limited}
     out["trim"] = asdict(p.trim) if p.trim else None
-    t = p.turn
+    t = recommend_turn(p.turn_margins)
     out["turn"] = {"preferred_side": t.preferred.name.lower(), "reason": t.reason,
                    "left": {k: (v.name.lower() if hasattr(v, "name") else v)
                             for k, v in asdict(t.left).items()},
@@ -182,7 +183,8 @@ def cmd_point(args: argparse.Namespace) -> int:
                   f"{math.degrees(tr.sideslip_rad):+.2f}°")
         t.add_row("trim drag", f"{100 * tr.trim_drag_fraction:.1f} % of clean drag" +
                   (f"   LIMIT: {tr.limiting_surface}" if tr.limiting_surface else ""))
-    t.add_row("preferred turn", f"{p.turn.preferred.name}: {p.turn.reason}")
+    turn = recommend_turn(p.turn_margins)
+    t.add_row("preferred turn", f"{turn.preferred.name}: {turn.reason}")
     for w in p.warnings:
         t.add_row("[bold red]WARNING[/]", w)
     t.add_row("fuel", f"{p.usable_fuel_kg:,.0f} kg usable above the reserve")

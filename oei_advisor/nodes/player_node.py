@@ -20,11 +20,12 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from oei_advisor.bag.qos import OfferedQos, to_rclpy
+from oei_advisor.bag.qos import OfferedQos
 from oei_advisor.bag.reader import Bag, BagError, read_bag
 from oei_advisor.nodes.cli_args import split_args
 from oei_advisor.ros.conversions import s_to_stamp
 from oei_advisor.ros.message_types import message_class
+from oei_advisor.ros.qos_profiles import to_rclpy
 
 SPIN_GUARD_S = 0.002     # sleep until this close to a send time, then spin on the clock
 

@@ -31,10 +31,11 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from oei_advisor.bag.msgdefs import MessageDefinitionError
-from oei_advisor.bag.qos import OfferedQos, from_rclpy
+from oei_advisor.bag.qos import OfferedQos
 from oei_advisor.bag.writer import BagWriter, SplitPolicy
 from oei_advisor.nodes.cli_args import split_args
 from oei_advisor.ros.message_types import message_class
+from oei_advisor.ros.qos_profiles import from_rclpy
 
 EXCLUDED_BY_DEFAULT = {"/rosout", "/parameter_events"}
 DISCOVERY_PERIOD_S = 0.25

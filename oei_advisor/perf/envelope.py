@@ -88,6 +88,18 @@ def vmca_closed_form_tas_mps(model: PerformanceModel, altitude_m: ArrayLike) -> 
     return np.sqrt(2 * q / atm.density_kgpm3)
 
 
+def best_glide_tas_mps(model: PerformanceModel, altitude_m: float, mach: float,
+                       mass_kg: float) -> float:
+    """Both engines out: the speed of best lift/drag, clean, both engines windmilling (Eq. 6
+    with CD0 raised by two engines' Eq. 21 windmilling drag): CL = sqrt(CD0' / K)."""
+    a = model.aircraft.aero
+    atm = isa(altitude_m)
+    cd0 = a.cd0_clean + 2 * float(model.aero.windmilling_drag_coefficient(mach))
+    cl = np.sqrt(cd0 / a.k_induced_clean)
+    w = mass_kg * G0_MPS2
+    return float(np.sqrt(2 * w / (float(atm.density_kgpm3) * model.wing_area_m2 * cl)))
+
+
 def _control_excess(model: PerformanceModel, mach: ArrayLike, altitude_m: float, mass_kg: float,
                     engine_out: EngineOut, bank_rad: float | None, atm: Atmosphere) -> np.ndarray:
     """max(|δr|/δr,max, |δa|/δa,max) - 1 with the live engine at its full rating."""

@@ -82,11 +82,6 @@ class LevelFlight:
         """Eq. 33 per unit fuel mass: V / fuel flow."""
         return self.tas_mps / self.fuel_flow_kgps
 
-    @property
-    def specific_endurance_spkg(self) -> np.ndarray:
-        """Eq. 35 per unit fuel mass: 1 / fuel flow."""
-        return 1.0 / self.fuel_flow_kgps
-
 
 class PerformanceModel:
     """The thesis's performance model for one aircraft and one variant."""

@@ -19,7 +19,7 @@ from oei_advisor.perf.envelope import (
     speed_envelope,
 )
 from oei_advisor.perf.model import EngineOut, LevelFlight, PerformanceModel
-from oei_advisor.perf.turning import TurnRecommendation, preferred_turn
+from oei_advisor.perf.turning import TurnMargins, turn_margins
 
 DEFAULT_TURN_BANK_RAD = math.radians(20.0)
 
@@ -78,7 +78,7 @@ class PointAnalysis:
     best_range: Optimum
     best_endurance: Optimum
     trim: TrimState | None
-    turn: TurnRecommendation
+    turn_margins: TurnMargins
     trim_altitude_m: float = float("nan")     # where the trim applies (the level-off altitude
                                               # in a drift-down)
 
@@ -116,7 +116,7 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
                   mach: float | None = None, turn_bank_rad: float = DEFAULT_TURN_BANK_RAD,
                   schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
                   perf_factor: float = 1.0, residual_climb_mps: float = 0.0) -> PointAnalysis:
-    """Envelope + ceiling/drift-down + both optima + trim + turn at one condition.
+    """Envelope + ceiling/drift-down + both optima + trim + turn margins at one condition.
 
     ``usable_fuel_kg`` is the fuel to burn; by default the fuel on board
     (``fuel_on_board_kg``, else :func:`default_fuel_on_board_kg`) less the reserve
@@ -150,6 +150,6 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
                                                     atm=isa(trim_alt)))
     turn_mach = best_r.mach if trim_alt != altitude_m else mach
     turn_mach = turn_mach if np.isfinite(turn_mach) else 0.45
-    turn = preferred_turn(model, turn_mach, altitude_m, mass_kg, engine_out, turn_bank_rad)
+    turn = turn_margins(model, turn_mach, altitude_m, mass_kg, engine_out, turn_bank_rad)
     return PointAnalysis(altitude_m, mass_kg, usable_fuel_kg, engine_out, env, ceiling, dd,
                          best_r, best_e, trim, turn, trim_alt)

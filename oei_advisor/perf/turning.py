@@ -1,5 +1,6 @@
 """Turning flight: sustained level turns (Eq. 39-49), the banked OEI lateral equilibrium and
-Vmca per side (§6.5), the coordinated-turn controls (Eq. 50-53) and the preferred turn side."""
+Vmca per side (§6.5) and the coordinated-turn controls (Eq. 50-53): the margins of a turn to
+each side. Which side to prefer is a decision, made in ``oei_advisor.advisor.turn_advice``."""
 
 from __future__ import annotations
 
@@ -156,11 +157,14 @@ class SideMargins:
 
 
 @dataclass(frozen=True)
-class TurnRecommendation:
-    preferred: TurnSide
+class TurnMargins:
+    """Both sides' margins at one speed and bank: the physics the turn advice is read from."""
+
+    engine_out: EngineOut
+    tas_mps: float
+    bank_rad: float                  # magnitude
     left: SideMargins
     right: SideMargins
-    reason: str
 
 
 def _banked_yaw_to_balance(model: PerformanceModel, mach: float, altitude_m: float,
@@ -195,41 +199,12 @@ def _side(model: PerformanceModel, mach: float, altitude_m: float, mass_kg: floa
                        lim.rudder_rad - abs(rudder))
 
 
-def preferred_turn(model: PerformanceModel, mach: float, altitude_m: float, mass_kg: float,
-                   engine_out: EngineOut, bank_rad: float = np.radians(20.0)) -> TurnRecommendation:
-    """Preferred turn side with one engine out (§6.5.3 criterion: the side whose banked
-    minimum control speed is lower), with both sides' margins at ``bank_rad``."""
+def turn_margins(model: PerformanceModel, mach: float, altitude_m: float, mass_kg: float,
+                 engine_out: EngineOut, bank_rad: float = np.radians(20.0)) -> TurnMargins:
+    """Both sides' margins at ``bank_rad`` (§6.5): the yawing moment to balance, the
+    coordinated-turn controls (Eq. 51), Vmca at that bank and the largest bank allowed."""
     bank_mag = abs(bank_rad)
     left = _side(model, mach, altitude_m, mass_kg, engine_out, TurnSide.LEFT, bank_mag)
     right = _side(model, mach, altitude_m, mass_kg, engine_out, TurnSide.RIGHT, bank_mag)
     v = mach * float(isa(altitude_m).speed_of_sound_mps)
-    deg = np.degrees(bank_mag)
-    if engine_out is EngineOut.NONE:
-        return TurnRecommendation(TurnSide.EITHER, left, right,
-                                  "all engines operating: no lateral asymmetry")
-    usable = {s: (m.min_control_tas_mps <= v and m.max_bank_rad >= bank_mag)
-              for s, m in ((TurnSide.LEFT, left), (TurnSide.RIGHT, right))}
-    if not any(usable.values()):
-        return TurnRecommendation(
-            TurnSide.NONE, left, right,
-            f"at {v:.0f} m/s neither side can hold a {deg:.0f}° bank within the control limits "
-            f"(banked Vmca left {left.min_control_tas_mps:.0f}, right "
-            f"{right.min_control_tas_mps:.0f} m/s)")
-    live = "left" if engine_out is EngineOut.RIGHT else "right"
-    if usable[TurnSide.LEFT] != usable[TurnSide.RIGHT]:
-        side = TurnSide.LEFT if usable[TurnSide.LEFT] else TurnSide.RIGHT
-        other = right if side is TurnSide.LEFT else left
-        return TurnRecommendation(side, left, right,
-                                  f"only a {side.name.lower()} turn is controllable at {deg:.0f}° "
-                                  f"bank (other side needs {other.min_control_tas_mps:.0f} m/s)")
-    side = TurnSide.LEFT if left.min_control_tas_mps < right.min_control_tas_mps else \
-        TurnSide.RIGHT
-    best, other = (left, right) if side is TurnSide.LEFT else (right, left)
-    toward = "toward the live engine" if side.name.lower() == live else \
-        "toward the dead engine"
-    return TurnRecommendation(
-        side, left, right,
-        f"turn {side.name.lower()} ({toward}): at {deg:.0f}° bank Vmca is "
-        f"{best.min_control_tas_mps:.0f} m/s vs {other.min_control_tas_mps:.0f} m/s, and the "
-        f"rudder must balance {abs(best.yawing_moment_to_balance_nm) / 1e3:.0f} kN·m vs "
-        f"{abs(other.yawing_moment_to_balance_nm) / 1e3:.0f} kN·m")
+    return TurnMargins(engine_out, v, bank_mag, left, right)

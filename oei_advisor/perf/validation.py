@@ -65,10 +65,6 @@ class ValidationResult:
     def deviation(self) -> float:
         return self.model_nmpkg / self.row.specific_range_nmpkg - 1.0
 
-    @property
-    def thesis_deviation(self) -> float:
-        return self.row.thesis_specific_range_nmpkg / self.row.specific_range_nmpkg - 1.0
-
 
 def validate(model: PerformanceModel) -> list[ValidationResult]:
     return [ValidationResult(r, model_specific_range_nmpkg(model, r)) for r in MANUAL_ROWS]

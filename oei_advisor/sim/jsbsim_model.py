@@ -42,8 +42,6 @@ LBF_TO_N = 4.4482216152605
 AIRCRAFT = "737"
 ENGINE_COUNT = 2
 NATIVE_RATE_HZ = 120.0
-# A windmilling CFM56 fan in cruise turns at about 10 % N1; JSBSim's seized engine reports
-# its own N1, which the bridge passes on.
 
 
 def pressure_altitude_m(pressure_pa: float) -> float:
