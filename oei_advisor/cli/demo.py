@@ -132,7 +132,7 @@ def panel(latest: dict, sim_t0: list[float], duration_s: float):
                  border_style="blue")
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="oei-demo", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         description="Fly the demo mission (JSBSim's 737, one engine shut down to loiter, the "
@@ -145,7 +145,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--scenario", default=str(DEFAULT_SCENARIO), help="The scenario to fly.")
     p.add_argument("--no-panel", action="store_true",
                    help="Print progress lines instead of the live panel.")
-    args = p.parse_args(argv)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     from rich.console import Console
     from rich.live import Live
     from rich.table import Table

@@ -138,10 +138,16 @@ def cmd_point(args: argparse.Namespace) -> int:
         print(json.dumps(point_dict(p), indent=1))
         return 0
     from rich.console import Console
+
+    Console().print(point_table(p, args))
+    return 0
+
+
+def point_table(p: PointAnalysis, args: argparse.Namespace):
+    """The condition as a table for people: knots, feet and degrees."""
     from rich.table import Table
 
     a = p.envelope.speed_of_sound_mps
-    con = Console()
 
     def kt(mach: float, speed_of_sound_mps: float = a) -> str:
         return "—" if not math.isfinite(mach) else \
@@ -188,8 +194,7 @@ def cmd_point(args: argparse.Namespace) -> int:
     for w in p.warnings:
         t.add_row("[bold red]WARNING[/]", w)
     t.add_row("fuel", f"{p.usable_fuel_kg:,.0f} kg usable above the reserve")
-    con.print(t)
-    return 0
+    return t
 
 
 def cmd_plot(args: argparse.Namespace) -> int:

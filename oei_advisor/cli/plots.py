@@ -36,13 +36,24 @@ def _kt(model: PerformanceModel, mach: np.ndarray, ft: float) -> np.ndarray:
 
 
 def write_all(aircraft: Aircraft, out_dir: str | Path, variant: str = "corrected") -> list[Path]:
+    """Every figure, each beside the thesis figure it reproduces; returns the PNG paths."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     m = PerformanceModel(aircraft, variant)
     mach = np.linspace(0.15, m.variant.sweep_max_mach, 120)
-    paths = []
+    paths = [_save(_thrust_sfc(m, mach), out, "fig17_18_thrust_sfc.png")]
+    for eo, alts, tag in ((EngineOut.NONE, AEO_ALTITUDES_FT, "23_24_aeo"),
+                          (EngineOut.RIGHT, OEI_ALTITUDES_FT, "41_42_oei")):
+        paths.append(_save(_range_endurance(m, mach, eo, alts), out,
+                           f"fig{tag}_range_endurance.png"))
+    paths.append(_save(_thrust_drag(m, mach), out, "fig37_40_thrust_drag.png"))
+    paths.append(_save(_trim(m, mach), out, "fig25_26_35_36_trim.png"))
+    paths.append(_save(_turning(m, mach), out, "fig61_67_turning.png"))
+    return paths
 
-    # Figures 17/18: thrust available (2 engines) and SFC
+
+def _thrust_sfc(m: PerformanceModel, mach: np.ndarray):
+    """Figures 17/18: thrust available (2 engines) and SFC."""
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
     for ft in (0, 10000, 20000, 30000, 36000):
         atm = isa(ft * FT_TO_M)
@@ -54,28 +65,30 @@ def write_all(aircraft: Aircraft, out_dir: str | Path, variant: str = "corrected
     ax2.set(xlabel="Mach", ylabel="SFC at max cruise (1/h)", title="Fig. 18: SFC")
     ax1.legend()
     ax2.legend()
-    paths.append(_save(fig, out, "fig17_18_thrust_sfc.png"))
+    return fig
 
-    # Figures 23/24 and 41/42: range and endurance vs speed, AEO and OEI
-    for eo, alts, tag in ((EngineOut.NONE, AEO_ALTITUDES_FT, "23_24_aeo"),
-                          (EngineOut.RIGHT, OEI_ALTITUDES_FT, "41_42_oei")):
-        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
-        for ft in alts:
-            h = ft * FT_TO_M
-            res = breguet(m, mach, h, MTOW, FINAL, eo)
-            lf = m.level_flight(mach, h, MTOW, eo)
-            ok = lf.excess_thrust_n >= 0
-            kt = _kt(m, mach, ft)
-            ax1.plot(kt[ok], res.range_m[ok] / NM_TO_M, label=f"{ft} ft")
-            ax2.plot(kt[ok], res.endurance_s[ok] / 3600, label=f"{ft} ft")
-        label = "AEO" if eo is EngineOut.NONE else "OEI (right engine out)"
-        ax1.set(xlabel="KTAS", ylabel="range (nm)", title=f"range vs speed, {label}")
-        ax2.set(xlabel="KTAS", ylabel="endurance (h)", title=f"endurance vs speed, {label}")
-        ax1.legend()
-        ax2.legend()
-        paths.append(_save(fig, out, f"fig{tag}_range_endurance.png"))
 
-    # Figures 37-40: thrust available vs drag, AEO and OEI
+def _range_endurance(m: PerformanceModel, mach: np.ndarray, eo: EngineOut, alts):
+    """Figures 23/24 (AEO) and 41/42 (OEI): range and endurance vs speed."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ft in alts:
+        h = ft * FT_TO_M
+        res = breguet(m, mach, h, MTOW, FINAL, eo)
+        lf = m.level_flight(mach, h, MTOW, eo)
+        ok = lf.excess_thrust_n >= 0
+        kt = _kt(m, mach, ft)
+        ax1.plot(kt[ok], res.range_m[ok] / NM_TO_M, label=f"{ft} ft")
+        ax2.plot(kt[ok], res.endurance_s[ok] / 3600, label=f"{ft} ft")
+    label = "AEO" if eo is EngineOut.NONE else "OEI (right engine out)"
+    ax1.set(xlabel="KTAS", ylabel="range (nm)", title=f"range vs speed, {label}")
+    ax2.set(xlabel="KTAS", ylabel="endurance (h)", title=f"endurance vs speed, {label}")
+    ax1.legend()
+    ax2.legend()
+    return fig
+
+
+def _thrust_drag(m: PerformanceModel, mach: np.ndarray):
+    """Figures 37-40: thrust available vs drag, AEO and OEI."""
     fig, axes = plt.subplots(2, 2, figsize=(11, 8))
     for ax, ft in zip(axes.flat, (20000, 10000, 5000, 0), strict=True):
         h = ft * FT_TO_M
@@ -90,9 +103,11 @@ def write_all(aircraft: Aircraft, out_dir: str | Path, variant: str = "corrected
         ax.set(xlabel="KTAS", ylabel="kN", title=f"Fig. 37-40: {ft} ft, MTOW",
                ylim=(0.5 * floor, 3.2 * floor))
         ax.legend(fontsize=7)
-    paths.append(_save(fig, out, "fig37_40_thrust_drag.png"))
+    return fig
 
-    # Figures 25/26 (AEO α, δe) and 35/36 (OEI rudder, aileron, bank)
+
+def _trim(m: PerformanceModel, mach: np.ndarray):
+    """Figures 25/26 (AEO α, δe) and 35/36 (OEI rudder, aileron, bank)."""
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
     for ft in (0, 5000, 10000):
         h = ft * FT_TO_M
@@ -110,9 +125,11 @@ def write_all(aircraft: Aircraft, out_dir: str | Path, variant: str = "corrected
     for ax in axes:
         ax.legend(fontsize=7)
         ax.set_ylim(-30, 30)
-    paths.append(_save(fig, out, "fig25_26_35_36_trim.png"))
+    return fig
 
-    # Figures 61-67: load factor, radius, rate (AEO and OEI)
+
+def _turning(m: PerformanceModel, mach: np.ndarray):
+    """Figures 61-67: load factor, radius, rate (AEO and OEI)."""
     fig, axes = plt.subplots(2, 3, figsize=(14, 8))
     for row, eo in enumerate((EngineOut.NONE, EngineOut.RIGHT)):
         for ft in (0, 5000, 10000):
@@ -129,5 +146,4 @@ def write_all(aircraft: Aircraft, out_dir: str | Path, variant: str = "corrected
         axes[row, 2].set(xlabel="KTAS", ylabel="deg/s", title=f"turn rate, {tag}")
         for ax in axes[row]:
             ax.legend(fontsize=7)
-    paths.append(_save(fig, out, "fig61_67_turning.png"))
-    return paths
+    return fig

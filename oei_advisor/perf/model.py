@@ -83,6 +83,19 @@ class LevelFlight:
         return self.tas_mps / self.fuel_flow_kgps
 
 
+@dataclass(frozen=True)
+class _Lateral:
+    """The one-engine-out lateral state: windmilling and control drag, and the trim."""
+
+    drag_windmill_n: np.ndarray
+    drag_controls_n: np.ndarray
+    sideslip_rad: np.ndarray
+    aileron_rad: np.ndarray
+    rudder_rad: np.ndarray
+    bank_rad: np.ndarray
+    yawing_moment_nm: np.ndarray
+
+
 class PerformanceModel:
     """The thesis's performance model for one aircraft and one variant."""
 
@@ -134,66 +147,74 @@ class PerformanceModel:
         atm = atm if atm is not None else isa(altitude_m)
         m = np.asarray(mach, dtype=float)
         q = dynamic_pressure_pa(m, atm.pressure_pa)
-        s = self.wing_area_m2
         weight = np.asarray(mass_kg, dtype=float) * G0_MPS2
-        lift = weight * np.asarray(load_factor, dtype=float)
-        cl = lift / (q * s)                                               # Eq. 13
+        cl = weight * np.asarray(load_factor, dtype=float) / (q * self.wing_area_m2)   # Eq. 13
         cd_clean = self.aero.clean_drag_coefficient(cl, m)                # Eq. 6 (+ wave)
-        drag_clean = q * s * cd_clean
+        drag_clean = q * self.wing_area_m2 * cd_clean
         lon = longitudinal_trim(self.aircraft.aero, cl)                   # Eq. 19
-        n_live = self.operative_engines(engine_out)
         zeros = np.zeros(np.broadcast(m, q, cl).shape)
-
         if engine_out is EngineOut.NONE:
-            drag_wm = zeros
-            drag_ctrl = zeros
-            beta = da = dr = zeros
             phi = np.broadcast_to(np.asarray(0.0 if bank_rad is None else bank_rad), zeros.shape)
-            yaw = zeros
+            lat = _Lateral(zeros, zeros, zeros, zeros, zeros, phi, zeros)
         else:
-            drag_wm_physical = q * s * self.aero.windmilling_drag_coefficient(m)   # Eq. 21
-            drag_wm = drag_wm_physical if self.variant.windmilling_drag else zeros
-            qsb = q * s * self.span_m
-            w_over_qs = weight / (q * s)
-            drag_ctrl = zeros
-            for _ in range(OEI_TRIM_PASSES):
-                thrust = (drag_clean + drag_wm + drag_ctrl) if live_thrust_n is None else \
-                    np.asarray(live_thrust_n, dtype=float)
-                yaw = thrust_yawing_moment_nm(thrust, drag_wm_physical, self.engine_arm_m,
-                                              engine_out.dead_side_sign)    # Eq. 22
-                lat = self._lateral(w_over_qs, yaw / qsb, engine_out, bank_rad,
-                                    zero_sideslip)  # Eq. 20
-                ctrl = self.aero.control_drag(lat.aileron_rad, lat.rudder_rad,
-                                              lat.side_force_coefficient)    # Eq. 2, 3
-                drag_ctrl = q * s * ctrl.total                               # Eq. 27
-            beta, da, dr, phi = lat.sideslip_rad, lat.aileron_rad, lat.rudder_rad, lat.bank_rad
-
-        drag = drag_clean + drag_wm + drag_ctrl
-        thrust_per_engine = drag / n_live
-        if self.variant.sfc_thrust_basis == "zero_lift_drag":
-            sfc_thrust = q * s * self.aircraft.aero.cd0_clean / n_live
-        else:
-            sfc_thrust = thrust_per_engine
-        sfc = self.propulsion.sfc_per_s(m, atm, sfc_thrust)                 # Eq. 5
-        fuel_flow = sfc * drag / G0_MPS2
+            lat = self._oei_lateral(m, q, weight, drag_clean, engine_out, bank_rad,
+                                    live_thrust_n, zero_sideslip)
+        drag = drag_clean + lat.drag_windmill_n + lat.drag_controls_n
+        n_live = self.operative_engines(engine_out)
+        sfc, fuel_flow = self._fuel_flow(m, q, atm, drag, n_live)
         available = self.propulsion.available_thrust_n(m, atm, engine_out is not EngineOut.NONE)
-        tas = m * atm.speed_of_sound_mps
+        shape = zeros.shape
         return LevelFlight(
-            mach=np.broadcast_to(m, zeros.shape), tas_mps=np.broadcast_to(tas, zeros.shape),
-            dynamic_pressure_pa=np.broadcast_to(q, zeros.shape),
-            weight_n=np.broadcast_to(weight, zeros.shape), cl=cl, cd_clean=cd_clean,
-            drag_clean_n=drag_clean, drag_windmill_n=np.broadcast_to(drag_wm, zeros.shape),
-            drag_controls_n=np.broadcast_to(drag_ctrl, zeros.shape), drag_n=drag,
-            thrust_required_per_engine_n=thrust_per_engine,
-            thrust_available_per_engine_n=np.broadcast_to(available, zeros.shape),
+            mach=np.broadcast_to(m, shape),
+            tas_mps=np.broadcast_to(m * atm.speed_of_sound_mps, shape),
+            dynamic_pressure_pa=np.broadcast_to(q, shape),
+            weight_n=np.broadcast_to(weight, shape), cl=cl, cd_clean=cd_clean,
+            drag_clean_n=drag_clean, drag_windmill_n=np.broadcast_to(lat.drag_windmill_n, shape),
+            drag_controls_n=np.broadcast_to(lat.drag_controls_n, shape), drag_n=drag,
+            thrust_required_per_engine_n=drag / n_live,
+            thrust_available_per_engine_n=np.broadcast_to(available, shape),
             operative_engines=n_live, sfc_per_s=sfc, fuel_flow_kgps=fuel_flow,
             angle_of_attack_rad=lon.angle_of_attack_rad, elevator_rad=lon.elevator_rad,
-            sideslip_rad=np.broadcast_to(beta, zeros.shape),
-            aileron_rad=np.broadcast_to(da, zeros.shape),
-            rudder_rad=np.broadcast_to(dr, zeros.shape),
-            bank_rad=np.broadcast_to(phi, zeros.shape),
-            yawing_moment_nm=np.broadcast_to(yaw, zeros.shape),
+            sideslip_rad=np.broadcast_to(lat.sideslip_rad, shape),
+            aileron_rad=np.broadcast_to(lat.aileron_rad, shape),
+            rudder_rad=np.broadcast_to(lat.rudder_rad, shape),
+            bank_rad=np.broadcast_to(lat.bank_rad, shape),
+            yawing_moment_nm=np.broadcast_to(lat.yawing_moment_nm, shape),
         )
+
+    def _oei_lateral(self, m: np.ndarray, q: np.ndarray, weight: np.ndarray,
+                     drag_clean: np.ndarray, engine_out: EngineOut, bank_rad: ArrayLike | None,
+                     live_thrust_n: ArrayLike | None, zero_sideslip: bool) -> _Lateral:
+        """One engine out: windmilling drag (Eq. 21), the thrust yawing moment (Eq. 22), the
+        lateral trim (Eq. 20) and the control drag (Eq. 2, 3, 27), iterated because the live
+        engine's thrust must meet the drag the trim itself adds."""
+        s = self.wing_area_m2
+        drag_wm_physical = q * s * self.aero.windmilling_drag_coefficient(m)   # Eq. 21
+        drag_wm = drag_wm_physical if self.variant.windmilling_drag else np.zeros_like(q)
+        qsb = q * s * self.span_m
+        w_over_qs = weight / (q * s)
+        drag_ctrl = np.zeros(np.broadcast(m, q, drag_clean).shape)
+        for _ in range(OEI_TRIM_PASSES):
+            thrust = (drag_clean + drag_wm + drag_ctrl) if live_thrust_n is None else \
+                np.asarray(live_thrust_n, dtype=float)
+            yaw = thrust_yawing_moment_nm(thrust, drag_wm_physical, self.engine_arm_m,
+                                          engine_out.dead_side_sign)        # Eq. 22
+            lat = self._lateral(w_over_qs, yaw / qsb, engine_out, bank_rad, zero_sideslip)
+            ctrl = self.aero.control_drag(lat.aileron_rad, lat.rudder_rad,
+                                          lat.side_force_coefficient)        # Eq. 2, 3
+            drag_ctrl = q * s * ctrl.total                                   # Eq. 27
+        return _Lateral(drag_wm, drag_ctrl, lat.sideslip_rad, lat.aileron_rad, lat.rudder_rad,
+                        lat.bank_rad, yaw)
+
+    def _fuel_flow(self, m: np.ndarray, q: np.ndarray, atm: Atmosphere, drag: np.ndarray,
+                   n_live: int) -> tuple[np.ndarray, np.ndarray]:
+        """Eq. 5: SFC at the variant's thrust basis, and the fuel flow SFC x drag / g."""
+        if self.variant.sfc_thrust_basis == "zero_lift_drag":
+            sfc_thrust = q * self.wing_area_m2 * self.aircraft.aero.cd0_clean / n_live
+        else:
+            sfc_thrust = drag / n_live
+        sfc = self.propulsion.sfc_per_s(m, atm, sfc_thrust)
+        return sfc, sfc * drag / G0_MPS2
 
     def _lateral(self, w_over_qs, cn_t, engine_out: EngineOut, bank_rad, zero_sideslip=False):
         a = self.aircraft.aero

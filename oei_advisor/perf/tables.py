@@ -58,6 +58,16 @@ T23 = {0.4: (1.8, 1192), 0.6: (2.0, 2196), 0.7: (1.97, 3265), 0.75: (1.78, 4048)
 
 
 def reproduce(model: PerformanceModel) -> list[Row]:
+    """Every reproduced thesis table row beside the thesis's value."""
+    rows = _envelope_rows(model) + _optima_rows(model)
+    rows += _ratio_rows(rows)
+    rows.append(Row("15", "OEI", "ceiling at MTOW", "ft",
+                    ceiling_m(model, MTOW_KG, EngineOut.RIGHT) / FT_TO_M, 12000))
+    return rows + _step_rows(model) + _turn_rows(model) + _manual_rows(model)
+
+
+def _envelope_rows(model: PerformanceModel) -> list[Row]:
+    """Tables 11 (AEO Vstall, Vmin, Vmax), 13 (Vmca) and 14 (OEI Vmin, Vmax)."""
     rows: list[Row] = []
     for ft, (vs, vmin, vmax) in T11.items():
         env = speed_envelope(model, ft * FT_TO_M, MTOW_KG, EngineOut.NONE)
@@ -65,15 +75,6 @@ def reproduce(model: PerformanceModel) -> list[Row]:
         rows += [Row("11", c, "Vstall", "Mach", env.stall_mach, vs),
                  Row("11", c, "Vmin", "Mach", env.min_level_mach, vmin),
                  Row("11", c, "Vmax", "Mach", env.max_level_mach, vmax)]
-    for ft, (rng, end, m_r, m_e) in T12.items():
-        h = ft * FT_TO_M
-        r = optimum(model, Objective.RANGE, h, MTOW_KG, M_FINAL_KG)
-        e = optimum(model, Objective.ENDURANCE, h, MTOW_KG, M_FINAL_KG)
-        c = f"{ft} ft AEO"
-        rows += [Row("12", c, "best range", "nm", r.range_m / NM_TO_M, rng),
-                 Row("12", c, "best endurance", "h", e.endurance_s / HOURS, end),
-                 Row("12", c, "best-range Mach", "Mach", r.mach, m_r),
-                 Row("12", c, "best-endurance Mach", "Mach", e.mach, m_e)]
     for ft, vmca in T13.items():
         env = speed_envelope(model, ft * FT_TO_M, MTOW_KG, EngineOut.RIGHT)
         rows.append(Row("13", f"{ft} ft OEI", "Vmca", "Mach", env.vmca_mach, vmca))
@@ -81,26 +82,41 @@ def reproduce(model: PerformanceModel) -> list[Row]:
         env = speed_envelope(model, ft * FT_TO_M, MTOW_KG, EngineOut.RIGHT)
         rows += [Row("14", f"{ft} ft OEI", "Vmin", "Mach", env.min_level_mach, vmin),
                  Row("14", f"{ft} ft OEI", "Vmax", "Mach", env.max_level_mach, vmax)]
-    for ft, (rng, end, m_r, m_e) in T15.items():
-        h = ft * FT_TO_M
-        r = optimum(model, Objective.RANGE, h, MTOW_KG, M_FINAL_KG, EngineOut.RIGHT)
-        e = optimum(model, Objective.ENDURANCE, h, MTOW_KG, M_FINAL_KG, EngineOut.RIGHT)
-        c = f"{ft} ft OEI"
-        rows += [Row("15", c, "best range", "nm", r.range_m / NM_TO_M, rng),
-                 Row("15", c, "best endurance", "h", e.endurance_s / HOURS, end),
-                 Row("15", c, "best-range Mach", "Mach", r.mach, m_r),
-                 Row("15", c, "best-endurance Mach", "Mach", e.mach, m_e)]
-    # Table 16: OEI over AEO best range and best endurance (the thesis: +2-5 %, +11-15 %)
+    return rows
+
+
+def _optima_rows(model: PerformanceModel) -> list[Row]:
+    """Tables 12 (AEO) and 15 (OEI): best range and endurance and their Mach numbers."""
+    rows: list[Row] = []
+    for table, eo, values in (("12", EngineOut.NONE, T12), ("15", EngineOut.RIGHT, T15)):
+        for ft, (rng, end, m_r, m_e) in values.items():
+            h = ft * FT_TO_M
+            r = optimum(model, Objective.RANGE, h, MTOW_KG, M_FINAL_KG, eo)
+            e = optimum(model, Objective.ENDURANCE, h, MTOW_KG, M_FINAL_KG, eo)
+            c = f"{ft} ft {'AEO' if eo is EngineOut.NONE else 'OEI'}"
+            rows += [Row(table, c, "best range", "nm", r.range_m / NM_TO_M, rng),
+                     Row(table, c, "best endurance", "h", e.endurance_s / HOURS, end),
+                     Row(table, c, "best-range Mach", "Mach", r.mach, m_r),
+                     Row(table, c, "best-endurance Mach", "Mach", e.mach, m_e)]
+    return rows
+
+
+def _ratio_rows(rows: list[Row]) -> list[Row]:
+    """Table 16: OEI over AEO best range and best endurance (the thesis: +2-5 %, +11-15 %)."""
     aeo = {(r.condition.split()[0], r.quantity): r.model for r in rows if r.table == "12"}
     oei = {(r.condition.split()[0], r.quantity): r.model for r in rows if r.table == "15"}
+    out = []
     for ft in (0, 5000, 10000):
-        for quantity, col_a, col_o in (("best range", 0, 0), ("best endurance", 1, 1)):
+        for quantity, col in (("best range", 0), ("best endurance", 1)):
             key = (str(ft), quantity)
-            thesis_ratio = T15[ft][col_o] / T12[ft][col_a]
-            rows.append(Row("16", f"{ft} ft", f"OEI/AEO {quantity}", "-",
-                            oei[key] / aeo[key], thesis_ratio))
-    rows.append(Row("15", "OEI", "ceiling at MTOW", "ft",
-                    ceiling_m(model, MTOW_KG, EngineOut.RIGHT) / FT_TO_M, 12000))
+            out.append(Row("16", f"{ft} ft", f"OEI/AEO {quantity}", "-", oei[key] / aeo[key],
+                           T15[ft][col] / T12[ft][col]))
+    return out
+
+
+def _step_rows(model: PerformanceModel) -> list[Row]:
+    """Tables 17-20: the step integration (Eq. 32-35) at 10,000 ft, against the closed form."""
+    rows: list[Row] = []
     h10 = 10000 * FT_TO_M
     for table, eo, (rng, end) in (("17/18", EngineOut.NONE, T17_18),
                                    ("19/20", EngineOut.RIGHT, T19_20)):
@@ -116,12 +132,24 @@ def reproduce(model: PerformanceModel) -> list[Row]:
         closed = breguet(model, r.mach, h10, MTOW_KG, M_FINAL_KG, eo)
         rows.append(Row(table, c, "range, closed form (Eq. 17) vs steps", "nm",
                         float(closed.range_m) / NM_TO_M, float(sr.range_m) / NM_TO_M))
-    turns = sustained_turn(model, np.array(list(T23)), h10, MTOW_KG)
+    return rows
+
+
+def _turn_rows(model: PerformanceModel) -> list[Row]:
+    """Table 23: sustained load factor and turn radius at 10,000 ft."""
+    turns = sustained_turn(model, np.array(list(T23)), 10000 * FT_TO_M, MTOW_KG)
+    rows: list[Row] = []
     for i, (mach, (n, radius)) in enumerate(T23.items()):
         rows += [Row("23", f"10000 ft AEO M{mach}", "load factor", "-",
                      float(turns.load_factor[i]), n),
                  Row("23", f"10000 ft AEO M{mach}", "turn radius", "m",
                      float(turns.radius_m[i]), radius)]
+    return rows
+
+
+def _manual_rows(model: PerformanceModel) -> list[Row]:
+    """Tables 21/22: specific range against the flight manual (and the thesis's own)."""
+    rows: list[Row] = []
     for res in validate(model):
         r = res.row
         c = f"{r.altitude_ft:.0f} ft M{r.mach} {'OEI' if r.engine_out else 'AEO'}"

@@ -151,91 +151,125 @@ def _feed(advisor: Advisor, air: _Feed, eng: _Feed, air_used_s: float, eng_used_
             advisor.update_engine_state(sample, received_s=received_s)
 
 
+@dataclass
+class _Recording:
+    """What the bag recorded, decoded: the two input feeds and the three advisories."""
+
+    air: _Feed
+    eng: _Feed
+    speeds: list[SpeedAdvisory]
+    trims: dict[int, list[TrimAdvisory]]     # by stamp (µs): the k-th pairs with the k-th speed
+    turns: dict[int, list[TurnAdvisory]]
+    first_input_s: float
+
+
+def _by_stamp(bag: Bag, topic: str, cls: type) -> dict[int, list]:
+    out: dict[int, list] = {}
+    for m in bag.topic_messages(topic):
+        t = deserialize_message(m.data, cls)
+        out.setdefault(round(stamp_to_s(t.header.stamp) * 1e6), []).append(t)
+    return out
+
+
+def _recording(bag: Bag, ns: str) -> _Recording:
+    air, eng = _Feed(), _Feed()
+    for m in bag.topic_messages(f"{ns}/air_data"):
+        a = air_data_from_msg(deserialize_message(m.data, AirData))
+        air.samples.append((m.log_time_ns, a.stamp_s, a))
+    for m in bag.topic_messages(f"{ns}/engine_state"):
+        e = engine_state_from_msg(deserialize_message(m.data, EngineState))
+        eng.samples.append((m.log_time_ns, e.stamp_s, e))
+    speeds = [deserialize_message(m.data, SpeedAdvisory)
+              for m in bag.topic_messages(f"{ns}/advisor/speed")]
+    speeds.sort(key=lambda r: stamp_to_s(r.computed_at))
+    first = min((x[1] for x in air.samples + eng.samples), default=math.inf)
+    return _Recording(air, eng, speeds, _by_stamp(bag, f"{ns}/advisor/trim", TrimAdvisory),
+                      _by_stamp(bag, f"{ns}/advisor/turn", TurnAdvisory), first)
+
+
+def _lacks_inputs(rec: SpeedAdvisory, first_input_s: float) -> bool:
+    """Made from inputs (or a clock) that the recording does not hold."""
+    return (stamp_to_s(rec.header.stamp) < first_input_s - 1e-9 and
+            rec.status.validity != INVALID) or "waiting for" in rec.status.reason or \
+        "/clock" in rec.status.reason
+
+
+def _checks(rec: SpeedAdvisory, replayed: tuple, recording: _Recording, k: int, ns: str
+            ) -> list[tuple]:
+    """(topic, recorded, replayed, tolerances) for the speed advisory and, where they pair up,
+    the trim and turn advisories published with it. A latched snapshot taken as the recorder
+    joined can hold the speed advisory of one cycle and the trim/turn of the next: only
+    advisories of the same validity are paired."""
+    speed, trim, turn = replayed
+    key = round(stamp_to_s(rec.header.stamp) * 1e6)
+    checks = [(f"{ns}/advisor/speed", rec, speed, SPEED_TOLERANCES)]
+    valid = rec.status.validity != INVALID
+    for topic, recorded, mine, tolerances in (
+            (f"{ns}/advisor/trim", recording.trims.get(key, [])[k:k + 1], trim, TRIM_TOLERANCES),
+            (f"{ns}/advisor/turn", recording.turns.get(key, [])[k:k + 1], turn,
+             TURN_TOLERANCES)):
+        if recorded and valid and recorded[0].status.validity != INVALID:
+            checks.append((topic, recorded[0], mine, tolerances))
+    return checks
+
+
+def _differences(now: float, checks: list[tuple]) -> list[Difference]:
+    out = []
+    for topic, a, b, tolerances in checks:
+        for name, abs_tol, rel_tol in tolerances:
+            va, vb = _get(a, name), _get(b, name)
+            if not _close(va, vb, abs_tol, rel_tol):
+                out.append(Difference(now, topic, name, va, vb))
+    return out
+
+
+def _perf_factor_differences(history: list[tuple[float, float, float]], topic: str
+                             ) -> tuple[bool, list[Difference]]:
+    """The estimated perf factor against the recorded one over the last advisories, when the
+    recorded one had settled: (checked, differences)."""
+    tail = history[-PERF_FACTOR_STEADY_ADVISORIES:]
+    if len(tail) < PERF_FACTOR_STEADY_ADVISORIES or \
+            max(t[1] for t in tail) - min(t[1] for t in tail) >= PERF_FACTOR_STEADY_SPREAD:
+        return False, []
+    return True, [Difference(now, topic, "perf_factor (estimated)", recorded, estimated)
+                  for now, recorded, estimated in tail
+                  if not _close(recorded, estimated, PERF_FACTOR_TOLERANCE, 0)]
+
+
 def replay(bag: Bag, config: AdvisorConfig | None = None, variant: str = "corrected",
            namespace: str = "") -> ReplayResult:
     """Re-run the advisor core on the bag's inputs at the moments the node computed.
 
     Each recorded advisory names the air_data and engine_state samples it was made from (their
     stamps): the inputs are fed in arrival order up to exactly those, and the advisory is
-    recomputed at the node's ``computed_at`` time. The recorder's receive order and lag, the
-    node's dropped samples and odd (future, repeated) stamps do not matter.
+    recomputed at the node's ``computed_at`` time, with the objective it states and the perf
+    factor the node used (the estimate integrates the whole input history, which recorder and
+    node see in slightly different orders: it is checked on its own, ±0.02). The recorder's
+    receive order and lag, the node's dropped samples and odd stamps do not matter.
     """
     advisor = Advisor(config or AdvisorConfig(), variant=variant)
     ns = namespace.rstrip("/")
-    speed_topic, trim_topic, turn_topic = (f"{ns}/advisor/speed", f"{ns}/advisor/trim",
-                                           f"{ns}/advisor/turn")
-    air_feed, eng_feed = _Feed(), _Feed()
-    for m in bag.messages:
-        if m.topic == f"{ns}/air_data":
-            a = air_data_from_msg(deserialize_message(m.data, AirData))
-            air_feed.samples.append((m.log_time_ns, a.stamp_s, a))
-        elif m.topic == f"{ns}/engine_state":
-            e = engine_state_from_msg(deserialize_message(m.data, EngineState))
-            eng_feed.samples.append((m.log_time_ns, e.stamp_s, e))
-    first_input_s = min((x[1] for x in air_feed.samples + eng_feed.samples), default=math.inf)
-    # trim and turn advisories are published with the speed one, with the same stamp; the
-    # k-th of a stamp pairs with the k-th speed advisory of that stamp
-    trims: dict[int, list[TrimAdvisory]] = {}
-    for m in bag.topic_messages(trim_topic):
-        t = deserialize_message(m.data, TrimAdvisory)
-        trims.setdefault(round(stamp_to_s(t.header.stamp) * 1e6), []).append(t)
-    turns: dict[int, list[TurnAdvisory]] = {}
-    for m in bag.topic_messages(turn_topic):
-        t = deserialize_message(m.data, TurnAdvisory)
-        turns.setdefault(round(stamp_to_s(t.header.stamp) * 1e6), []).append(t)
-    seen: dict[int, int] = {}
-    speeds = [deserialize_message(m.data, SpeedAdvisory) for m in bag.topic_messages(speed_topic)]
-    speeds.sort(key=lambda r: stamp_to_s(r.computed_at))
+    recording = _recording(bag, ns)
     result = ReplayResult()
-    history: list[float] = []
-    replayed_history: list[tuple[float, float, float]] = []
-    for rec in speeds:
-        stamp = stamp_to_s(rec.header.stamp)
+    seen: dict[int, int] = {}
+    history: list[tuple[float, float, float]] = []
+    for rec in recording.speeds:
         now = stamp_to_s(rec.computed_at)
-        _feed(advisor, air_feed, eng_feed, stamp_to_s(rec.air_data_stamp),
+        _feed(advisor, recording.air, recording.eng, stamp_to_s(rec.air_data_stamp),
               stamp_to_s(rec.engine_state_stamp))
-        history.append(rec.perf_factor)
-        if (stamp < first_input_s - 1e-9 and rec.status.validity != INVALID) or \
-                "waiting for" in rec.status.reason or "/clock" in rec.status.reason:
-            result.skipped += 1          # made from inputs (or a clock) the recording lacks
+        if _lacks_inputs(rec, recording.first_input_s):
+            result.skipped += 1
             continue
         advisor.reconfigure(objective=Objective(rec.objective), schedule=Schedule(rec.schedule))
-        # The perf factor integrates the whole input history, which the recorder and the node
-        # see in slightly different orders; it is checked on its own (±0.02), and the physics
-        # is checked with the factor the node used.
         estimated = advisor.perf.factor
-        out = advisor.compute(now, perf_factor_override=rec.perf_factor)
-        speed, trim, turn = advisories_to_msgs(out)
-        t_ns = round(now * 1e9)
-        result.lines.append(_line(t_ns, speed, trim, turn, estimated))
+        replayed = advisories_to_msgs(advisor.compute(now, perf_factor_override=rec.perf_factor))
+        result.lines.append(_line(round(now * 1e9), *replayed, estimated))
         result.compared += 1
-        replayed_history.append((now, rec.perf_factor, estimated))
-        key = round(stamp * 1e6)
-        k = seen.get(key, 0)
-        seen[key] = k + 1
-        checks = [(speed_topic, rec, speed, SPEED_TOLERANCES)]
-        rec_trim = trims.get(key, [])[k:k + 1]
-        rec_turn = turns.get(key, [])[k:k + 1]
-        # a latched snapshot taken as the recorder joined can hold the speed advisory of one
-        # cycle and the trim/turn of the next: only pair advisories of the same validity
-        valid = rec.status.validity != INVALID
-        if rec_trim and valid and rec_trim[0].status.validity != INVALID:
-            checks.append((trim_topic, rec_trim[0], trim, TRIM_TOLERANCES))
-        if rec_turn and valid and rec_turn[0].status.validity != INVALID:
-            checks.append((turn_topic, rec_turn[0], turn, TURN_TOLERANCES))
-        for topic, a, b, tolerances in checks:
-            for name, abs_tol, rel_tol in tolerances:
-                va, vb = _get(a, name), _get(b, name)
-                if not _close(va, vb, abs_tol, rel_tol):
-                    result.differences.append(Difference(now, topic, name, va, vb))
-    # the estimated perf factor: over the last advisories, when the recorded one had settled
-    tail = replayed_history[-PERF_FACTOR_STEADY_ADVISORIES:]
-    if len(tail) == PERF_FACTOR_STEADY_ADVISORIES:
-        spread = max(t[1] for t in tail) - min(t[1] for t in tail)
-        if spread < PERF_FACTOR_STEADY_SPREAD:
-            result.perf_factor_checked = True
-            for now, recorded_factor, estimated in tail:
-                if not _close(recorded_factor, estimated, PERF_FACTOR_TOLERANCE, 0):
-                    result.differences.append(Difference(
-                        now, speed_topic, "perf_factor (estimated)", recorded_factor, estimated))
+        history.append((now, rec.perf_factor, estimated))
+        key = round(stamp_to_s(rec.header.stamp) * 1e6)
+        k = seen[key] = seen.get(key, -1) + 1
+        result.differences += _differences(now, _checks(rec, replayed, recording, k, ns))
+    checked, diffs = _perf_factor_differences(history, f"{ns}/advisor/speed")
+    result.perf_factor_checked = checked
+    result.differences += diffs
     return result

@@ -117,10 +117,19 @@ class Autopilot:
     vertical_speed_command_mps: float = 0.0
 
     def update(self, s: Sensors, t: Targets, dt: float) -> Commands:
-        g = self.gains
+        """One control step: elevator, aileron, rudder and throttle for the targets."""
         if t.lateral_mode not in LATERAL_MODES:
             raise ValueError(f"lateral mode {t.lateral_mode!r} not in {LATERAL_MODES}")
-        # -- longitudinal: altitude hold through vertical speed and pitch attitude ----------
+        elevator = self._elevator(s, t, dt)
+        throttle = self._throttle(s, t, dt)
+        aileron = self._aileron(s, t, dt)
+        rudder = self._rudder(s, t, dt)
+        return Commands(_clamp(elevator, -1, 1), _clamp(aileron, -1, 1), _clamp(rudder, -1, 1),
+                        throttle)
+
+    def _elevator(self, s: Sensors, t: Targets, dt: float) -> float:
+        """Altitude hold through vertical speed and pitch attitude, with speed protection."""
+        g = self.gains
         vs_cmd = _clamp(g.k_alt_per_s * (t.altitude_m - s.altitude_m), -g.max_vs_mps, g.max_vs_mps)
         # speed protection: too slow and not gaining speed -> give up height for speed (the
         # drift-down when one engine cannot hold the altitude). Accelerating toward a new,
@@ -140,14 +149,18 @@ class Autopilot:
         turn_comp = g.k_turn_pitch_rad * (1.0 / max(math.cos(s.roll_rad), 0.5) - 1.0)
         pitch_cmd = _clamp(g.k_vs_rad_per_mps * vs_err + self._i_vs + turn_comp, -0.25, 0.30)
         # elevator positive = trailing edge down = nose down
-        elevator = -(g.k_pitch * (pitch_cmd - s.pitch_rad) - g.k_q * s.pitch_rate_radps)
+        return -(g.k_pitch * (pitch_cmd - s.pitch_rad) - g.k_q * s.pitch_rate_radps)
 
-        # -- speed: autothrottle ---------------------------------------------------------------
+    def _throttle(self, s: Sensors, t: Targets, dt: float) -> float:
+        """Autothrottle on true airspeed."""
+        g = self.gains
         v_err = t.tas_mps - s.tas_mps
         self._i_speed = _clamp(self._i_speed + g.ki_speed_per_m * v_err * dt, -0.6, 0.6)
-        throttle = _clamp(self.throttle_trim + g.k_speed_per_mps * v_err + self._i_speed, 0.0, 1.0)
+        return _clamp(self.throttle_trim + g.k_speed_per_mps * v_err + self._i_speed, 0.0, 1.0)
 
-        # -- lateral ---------------------------------------------------------------------------
+    def _aileron(self, s: Sensors, t: Targets, dt: float) -> float:
+        """Bank: a commanded turn, the OEI bank held (bank mode), or heading hold."""
+        g = self.gains
         oei_bias = s.live_side_sign * t.oei_bank_rad
         heading_err = wrap_pi(t.heading_rad - s.heading_rad)
         if t.bank_rad is not None:                       # commanded turn
@@ -164,17 +177,17 @@ class Autopilot:
         bank_err = bank_cmd - s.roll_rad
         self._i_bank = _clamp(self._i_bank + g.ki_bank_per_s * bank_err * dt, -g.max_bank_int,
                               g.max_bank_int)
-        aileron = g.k_bank * bank_err - g.k_p * s.roll_rate_radps + self._i_bank
+        return g.k_bank * bank_err - g.k_p * s.roll_rate_radps + self._i_bank
 
-        # rudder: positive = trailing edge left = nose left
+    def _rudder(self, s: Sensors, t: Targets, dt: float) -> float:
+        """Heading hold (OEI bank mode) or zero sideslip; positive = trailing edge left."""
+        g = self.gains
         if t.lateral_mode == "bank" and s.live_side_sign != 0 and t.bank_rad is None:
+            heading_err = wrap_pi(t.heading_rad - s.heading_rad)
             self._i_rudder = _clamp(self._i_rudder - g.ki_rudder_heading_per_s * heading_err *
                                     dt, -g.max_rudder_int, g.max_rudder_int)
-            rudder = -g.k_rudder_heading * heading_err + self._i_rudder + \
+            return -g.k_rudder_heading * heading_err + self._i_rudder + \
                 g.k_yaw_damper * s.yaw_rate_radps
-        else:
-            self._i_rudder = _clamp(self._i_rudder - g.ki_beta_per_s * s.sideslip_rad * dt,
-                                    -g.max_rudder_int, g.max_rudder_int)
-            rudder = -g.k_beta * s.sideslip_rad + self._i_rudder
-        return Commands(_clamp(elevator, -1, 1), _clamp(aileron, -1, 1), _clamp(rudder, -1, 1),
-                        throttle)
+        self._i_rudder = _clamp(self._i_rudder - g.ki_beta_per_s * s.sideslip_rad * dt,
+                                -g.max_rudder_int, g.max_rudder_int)
+        return -g.k_beta * s.sideslip_rad + self._i_rudder
