@@ -186,6 +186,21 @@ def test_sigterm_shuts_down_cleanly() -> None:
     assert stop_process(r.proc, signal.SIGTERM) == 0
 
 
+def _sim_step(r: Rig, clock_pub, sim: list[float]) -> bool:
+    """Advance sim time by 50 ms on /clock and feed inputs stamped just before it; True once
+    the node gives a VALID advisory."""
+    from rosgraph_msgs.msg import Clock
+
+    from oei_advisor.ros.conversions import s_to_stamp
+
+    sim[0] += 0.05
+    clock_pub.publish(Clock(clock=s_to_stamp(sim[0])))
+    r.pub_air.publish(air_data_to_msg(air(sim[0] - 0.02)))
+    r.pub_eng.publish(engine_state_to_msg(engines(sim[0] - 0.02)))
+    r.h.spin_for(0.05)
+    return bool(r.speed) and valid(r.speed[-1])
+
+
 def test_use_sim_time() -> None:
     """With use_sim_time the staleness check runs on /clock: inputs stamped at sim time
     1000 s are fresh when /clock says 1000.2 s (on the wall clock they would be 56 years old)."""
@@ -196,17 +211,8 @@ def test_use_sim_time() -> None:
 
     r = Rig("use_sim_time:=true")
     try:
-        clock_pub = r.h.node.create_publisher(Clock, "/clock", 10)
-        sim = [1000.0]
-
-        def step() -> bool:
-            sim[0] += 0.05
-            clock_pub.publish(Clock(clock=s_to_stamp(sim[0])))
-            r.pub_air.publish(air_data_to_msg(air(sim[0] - 0.02)))
-            r.pub_eng.publish(engine_state_to_msg(engines(sim[0] - 0.02)))
-            r.h.spin_for(0.05)
-            return bool(r.speed) and valid(r.speed[-1])
-        assert r.h.spin_until(step, 30.0)
+        clock_pub, sim = r.h.node.create_publisher(Clock, "/clock", 10), [1000.0]
+        assert r.h.spin_until(lambda: _sim_step(r, clock_pub, sim), 30.0)
         s = r.speed[-1]
         assert 1000.0 <= s.header.stamp.sec <= 1100
         # the sim clock stops: the inputs go stale in sim time only when /clock moves on
@@ -304,21 +310,11 @@ def test_stopped_clock_is_invalid() -> None:
     latched; the watchdog publishes INVALID with the reason."""
     from rosgraph_msgs.msg import Clock
 
-    from oei_advisor.ros.conversions import s_to_stamp
 
     r = Rig("use_sim_time:=true")
     try:
-        clock_pub = r.h.node.create_publisher(Clock, "/clock", 10)
-        sim = [500.0]
-
-        def step() -> bool:
-            sim[0] += 0.05
-            clock_pub.publish(Clock(clock=s_to_stamp(sim[0])))
-            r.pub_air.publish(air_data_to_msg(air(sim[0] - 0.02)))
-            r.pub_eng.publish(engine_state_to_msg(engines(sim[0] - 0.02)))
-            r.h.spin_for(0.05)
-            return bool(r.speed) and valid(r.speed[-1])
-        assert r.h.spin_until(step, 30.0)
+        clock_pub, sim = r.h.node.create_publisher(Clock, "/clock", 10), [500.0]
+        assert r.h.spin_until(lambda: _sim_step(r, clock_pub, sim), 30.0)
         assert r.h.spin_until(lambda: "has not advanced" in r.speed[-1].status.reason, 10.0)
         assert r.speed[-1].status.validity == AdvisoryStatus.INVALID
     finally:

@@ -186,24 +186,34 @@ def test_replay_over_dds_through_the_player() -> None:
     assert matched >= 20, f"only {matched} advisories matched a recorded one"
 
 
+def _record_some(topic: str, bag: Path, n: int, then_s: float, stop) -> int:
+    """Record ``n`` AirData messages on ``topic``, wait ``then_s``, stop the recorder with
+    ``stop(proc)``; returns what that gave."""
+    h = Harness()
+    pub = h.node.create_publisher(AirData, topic.lstrip("/"), SENSOR)
+    proc = start_process("oei-record", "-o", str(bag), topic)
+    try:
+        _wait_subscribed(h, pub)
+        for i in range(n):
+            pub.publish(AirData(mach=0.4, pressure_altitude_m=float(i)))
+            h.spin_for(0.01)
+        h.spin_for(then_s)
+        return stop(proc)
+    finally:
+        h.close()
+
+
+def _kill_9(proc) -> int:
+    proc.send_signal(signal.SIGKILL)
+    return proc.wait()
+
+
 def test_kill_9_after_an_idle_spell_loses_nothing(tmp_path: Path) -> None:
     """Issue 12: a chunk closed only when a message was written, so after recording and then
     going idle, a kill -9 lost every message since the last chunk. The recorder now closes the
     chunk on a steady-clock timer: after 2.5 s of silence (flush period 1 s) all are on disk."""
-    h = Harness()
-    pub = h.node.create_publisher(AirData, "idle_test/air", SENSOR)
     bag = tmp_path / "idle"
-    proc = start_process("oei-record", "-o", str(bag), "/idle_test/air")
-    try:
-        _wait_subscribed(h, pub)
-        for i in range(150):
-            pub.publish(AirData(mach=0.4, pressure_altitude_m=float(i)))
-            h.spin_for(0.01)
-        h.spin_for(2.5)                       # idle: more than two flush periods
-        proc.send_signal(signal.SIGKILL)
-        proc.wait()
-    finally:
-        h.close()
+    _record_some("/idle_test/air", bag, 150, 2.5, _kill_9)   # idle: two flush periods and more
     damaged = read_bag(bag)
     alts = [deserialize_message(m.data, AirData).pressure_altitude_m for m in damaged.messages]
     assert alts == [float(i) for i in range(150)], f"kept {len(alts)} of 150"
@@ -213,19 +223,8 @@ def test_recorder_counts_lost_samples(tmp_path: Path) -> None:
     """Issue 12: loss was silent. A best-effort publisher that skips sequence numbers is not
     possible to fake from rclpy, so this checks the bookkeeping the recorder writes: every
     bag's metadata.yaml carries the loss figures, zero here."""
-    h = Harness()
-    pub = h.node.create_publisher(AirData, "loss_test/air", SENSOR)
     bag = tmp_path / "loss"
-    proc = start_process("oei-record", "-o", str(bag), "/loss_test/air")
-    try:
-        _wait_subscribed(h, pub)
-        for i in range(100):
-            pub.publish(AirData(mach=0.4, pressure_altitude_m=float(i)))
-            h.spin_for(0.005)
-        h.spin_for(0.5)
-    finally:
-        code = stop_process(proc, signal.SIGINT)
-        h.close()
+    code = _record_some("/loss_test/air", bag, 100, 0.5, lambda p: stop_process(p, signal.SIGINT))
     assert code == 0
     import yaml
 

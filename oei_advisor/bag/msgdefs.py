@@ -30,7 +30,7 @@ def _share_dirs(package: str) -> list[Path]:
         from ament_index_python.packages import get_package_share_directory
 
         dirs.append(Path(get_package_share_directory(package)))
-    except (ImportError, LookupError):      # no ament index here, or not on it
+    except (ImportError, LookupError, OSError):   # no ament index (AMENT_PREFIX_PATH), or not on it
         pass
     dirs.append(Path(sys.prefix) / "share" / package)
     return dirs

@@ -26,8 +26,6 @@ from rcl_interfaces.msg import (
     SetParametersResult,
 )
 from rclpy.clock import Clock, ClockType
-from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import (
@@ -40,7 +38,7 @@ from rclpy.qos import (
 from oei_advisor.advisor.core import Advisor, AdvisorConfig
 from oei_advisor.advisor.perf_factor import MODES as PERF_FACTOR_MODES
 from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft, variant_names
-from oei_advisor.nodes.cli_args import node_parser, one_line, split_args
+from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
 from oei_advisor.perf.cruise import Objective, Schedule
 from oei_advisor.ros.conversions import (
     advisories_to_msgs,
@@ -246,20 +244,8 @@ def main(argv: list[str] | None = None) -> int:
     node_parser("oei-advisor-node", "Run the OEI performance advisor: air_data and "
                 "engine_state in, advisor/speed, advisor/trim, advisor/turn and /diagnostics "
                 "out.", PARAMETERS).parse_args(own)
-    rclpy.init(args=full)
-    node = None
-    try:
-        node = AdvisorNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (AircraftDataError, ValueError, ParameterException) as exc:
-        return one_line("oei-advisor-node", exc)
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node("oei-advisor-node", full, AdvisorNode, rclpy.spin,
+                    (AircraftDataError, ValueError))
 
 
 if __name__ == "__main__":

@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 from typing import Any
 
+import rclpy
 from rclpy.utilities import remove_ros_args
 
 
@@ -38,6 +40,29 @@ def split_args(argv: list[str] | None) -> tuple[list[str], list[str]]:
     if not full:
         full = ["node"]
     return remove_ros_args(args=full)[1:], full
+
+
+def run_node(prog: str, argv: list[str], make: Callable[[], Any],
+             spin: Callable[[Any], None], errors: tuple[type[BaseException], ...]) -> int:
+    """rclpy.init, build the node, spin it until SIGINT/SIGTERM or the end, and shut down
+    cleanly; a start-up error in ``errors`` is one line and exit code 2."""
+    from rclpy.exceptions import ParameterException
+    from rclpy.executors import ExternalShutdownException
+
+    rclpy.init(args=argv)
+    node = None
+    try:
+        node = make()
+        spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (*errors, ParameterException) as exc:
+        return one_line(prog, exc)
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
 
 
 def one_line(prog: str, exc: BaseException) -> int:

@@ -34,14 +34,13 @@ from rcl_interfaces.msg import (
 )
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.srv import SetParameters
-from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
 from oei_advisor.aircraft.loader import load_aircraft
-from oei_advisor.nodes.cli_args import node_parser, one_line, split_args
+from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
 from oei_advisor.ros.conversions import air_data_to_msg, engine_state_to_msg, s_to_stamp
 from oei_advisor.sim.events import apply_event
 from oei_advisor.sim.faults import FaultInjector
@@ -266,22 +265,13 @@ def main(argv: list[str] | None = None) -> int:
                         help="Play this YAML scenario to its end, then exit (default: none, "
                              "fly the initial conditions until stopped).")
     args = parser.parse_args(own)
-    rclpy.init(args=full)
-    node = None
-    try:
-        node = SimBridgeNode(args.scenario)
+    def spin(node: SimBridgeNode) -> None:
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         run(node, executor)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (ScenarioError, ValueError, RuntimeError, ParameterException) as exc:
-        return one_line("oei-sim-bridge", exc)
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+
+    return run_node("oei-sim-bridge", full, lambda: SimBridgeNode(args.scenario), spin,
+                    (ScenarioError, ValueError, RuntimeError))
 
 
 if __name__ == "__main__":
