@@ -11,6 +11,7 @@
   replay      offline replay speed in x real time
   player      player CPU use at rate 1
   player_timing  the player's send-interval error at rate 1 (p50, p99)
+  writer      our bag writer against rosbags' MCAP writer
   fuzz        tools/fuzz_advisor.py: 10,000 malformed inputs against a live node
 """
 
@@ -270,6 +271,40 @@ def bench_player_timing() -> None:
            f"{len(got)} of 500 received")
 
 
+def bench_writer() -> None:
+    """Our bag writer against rosbags' MCAP writer, the same 100,000 AirData messages: the
+    measurement behind the README's "why our writer stays"."""
+    from oei_advisor_msgs.msg import AirData
+    from rclpy.serialization import serialize_message
+    from rosbags.rosbag2 import StoragePlugin, Writer
+
+    from oei_advisor.bag.msgdefs import full_definition
+    from oei_advisor.bag.qos import OfferedQos
+    from oei_advisor.bag.writer import BagWriter
+
+    n, t0 = 100_000, 1_800_000_000_000_000_000
+    data = serialize_message(AirData(mach=0.45, pressure_altitude_m=3048.0))
+    tmp = Path(tempfile.mkdtemp(prefix="oei_bench_writer_"))
+    start = time.perf_counter()
+    with BagWriter(tmp / "ours") as w:
+        w.add_topic("/air_data", "oei_advisor_msgs/msg/AirData", [OfferedQos()])
+        for i in range(n):
+            w.write("/air_data", data, t0 + i * 20_000_000)
+    ours = time.perf_counter() - start
+    start = time.perf_counter()
+    with Writer(tmp / "rosbags", version=9, storage_plugin=StoragePlugin.MCAP) as w:
+        conn = w.add_connection("/air_data", "oei_advisor_msgs/msg/AirData",
+                                msgdef=full_definition("oei_advisor_msgs/msg/AirData"),
+                                rihs01="RIHS01_" + "0" * 64)
+        for i in range(n):
+            w.write(conn, t0 + i * 20_000_000, data)
+    theirs = time.perf_counter() - start
+    size = lambda d: sum(f.stat().st_size for f in d.iterdir())  # noqa: E731
+    report("bag writer, 100,000 AirData messages (ours: zstd chunks, 1 s crash flush)",
+           f"ours {n / ours:,.0f} msg/s, {size(tmp / 'ours') / 1e6:.2f} MB; rosbags "
+           f"{n / theirs:,.0f} msg/s, {size(tmp / 'rosbags') / 1e6:.2f} MB")
+
+
 def bench_fuzz() -> None:
     """tools/fuzz_advisor.py with its 10,000 malformed inputs."""
     import json
@@ -293,7 +328,7 @@ def main() -> int:
                "latency_on_input": lambda: bench_latency(args.seconds, on_input=True),
                "bridge": bench_bridge, "recorder": bench_recorder, "replay": bench_replay,
                "player": bench_player, "player_timing": bench_player_timing,
-               "fuzz": bench_fuzz}
+               "writer": bench_writer, "fuzz": bench_fuzz}
     for name, fn in benches.items():
         if args.only is None or name in args.only:
             fn()
