@@ -71,6 +71,9 @@ def test_exec_depends_cover_imports() -> None:
     imported -= set(PIP_ONLY)
     unknown = sorted(name for name in imported if name not in ROSDEP_KEYS)
     assert not unknown, f"imports without a rosdep mapping in this test: {unknown}"
+    invented = sorted(d for d in declared if d.endswith("-pip"))
+    assert not invented, f"rosdep keys that do not exist: {invented}"
+    assert "ros2cli" in declared, "`ros2 run` / `ros2 launch` need ros2cli"
     missing = sorted(ROSDEP_KEYS[name] for name in imported if ROSDEP_KEYS[name] not in declared)
     assert not missing, f"package.xml lacks exec_depend for: {missing}"
 
