@@ -38,7 +38,9 @@ def test_engine_out_detected_within_1_s(demo_out: Path) -> None:
     # timed on the inputs' clock (the node publishes at once on the change): not on computed_at,
     # which at 10x sim time carries ten times the node's wall-clock lag
     assert 0.0 <= s.detection_delay_s <= 1.0
-    assert math.isfinite(s.detection_publish_lag_s) and s.detection_publish_lag_s >= 0.0
+    # computed_at is the node's sim clock, which under load can trail the inputs' stamps
+    # (it is only as fresh as the last /clock it processed): finite, of either sign
+    assert math.isfinite(s.detection_publish_lag_s)
 
 
 def test_shutdown_gives_no_invalid_advisory(demo_out: Path) -> None:
@@ -61,7 +63,8 @@ def test_shutdown_gives_no_invalid_advisory(demo_out: Path) -> None:
     # on a loaded machine at 10x sim time the node's /clock can fall behind its inputs or the
     # inputs behind its clock, and it then says they are ahead or stale (rightly: the clock it
     # judges them by is skewed); nothing else may make an advisory INVALID in this flight
-    skew = ("is stale", "/clock", "ahead of the advisor's clock")
+    # (and an advisory from before the first inputs reached it says it is waiting for them)
+    skew = ("is stale", "/clock", "ahead of the advisor's clock", "waiting for")
     invalid = [m.status.reason for m in in_flight if m.status.validity == m.status.INVALID
                and not all(any(w in part for w in skew)
                            for part in m.status.reason.split("; "))]
