@@ -122,11 +122,7 @@ def test_player_timing_and_clock(tmp_path: Path) -> None:
     index = [int(g[0]) for g in got]
     assert index == sorted(index) and len(index) >= 290, "lost or reordered messages"
     sent = {int(g[0]): g[1] * 1e-9 for g in got}
-    error_ms = np.array([abs(sent[i + 1] - sent[i] - 0.020) * 1e3 for i in index
-                         if i + 1 in sent])
-    assert len(error_ms) >= 280
-    p99 = float(np.percentile(error_ms, 99))
-    print(f"\nplayer interval error at rate 1: p50 {np.median(error_ms):.3f} ms, p99 {p99:.3f} ms")
+    assert sum(1 for i in index if i + 1 in sent) >= 280, "too few consecutive messages"
     times = [sent[i] for i in index]
     assert all(b >= a for a, b in itertools.pairwise(times)), "sent out of order"
     span, recorded = times[-1] - times[0], (index[-1] - index[0]) * 0.020

@@ -177,24 +177,19 @@ def stream_topics(path: str | Path, topics: list[str]) -> Iterator[BagMessage]:
     damage-tolerant scan."""
     wanted = set(topics)
     for file in bag_files(path):
-        yield from _indexed(file, wanted) or _scanned(file, wanted)
+        yield from _stream_file(file, wanted)
 
 
-def _indexed(file: Path, topics: set[str]) -> Iterator[BagMessage] | None:
+def _stream_file(file: Path, topics: set[str]) -> Iterator[BagMessage]:
     with open(file, "rb") as f:
         try:
             reader = make_reader(f)
             summary = reader.get_summary()
         except (McapError, EOFError, ValueError, struct.error, ZstdError):
-            return None
+            summary = None
         if summary is None or not summary.chunk_indexes:
-            return None
-    return _iter_indexed(file, topics)
-
-
-def _iter_indexed(file: Path, topics: set[str]) -> Iterator[BagMessage]:
-    with open(file, "rb") as f:
-        reader = make_reader(f)
+            yield from _scanned(file, topics)
+            return
         for schema, channel, message in reader.iter_messages(topics=list(topics),
                                                              log_time_order=True):
             yield BagMessage(channel.topic, schema.name if schema else "", message.data,

@@ -106,20 +106,18 @@ def input_completeness(bag_dir: str | Path) -> str:
     """What the recording of the mission's air_data lost, in words."""
     import numpy as np
     from oei_advisor_msgs.msg import AirData
-    from rclpy.serialization import deserialize_message
 
     from oei_advisor.bag.completeness import completeness
-    from oei_advisor.bag.reader import BagError, read_bag
+    from oei_advisor.bag.reader import BagError
+    from oei_advisor.ros.bag_messages import topic_series
+    from oei_advisor.timebase import stamp_to_s
 
     try:
-        bag = read_bag(bag_dir)
+        air = topic_series(bag_dir, {"/air_data": AirData})["/air_data"]
     except BagError as exc:
         return f"no readable bag: {exc}"
-    stamps = []
-    for m in bag.topic_messages("/air_data"):
-        h = deserialize_message(m.data, AirData).header.stamp
-        stamps.append(h.sec + h.nanosec * 1e-9)
-    return completeness(bag_dir, "/air_data", np.array(stamps)).describe()
+    stamps = np.array([stamp_to_s(a.header.stamp) for a in air])
+    return completeness(bag_dir, "/air_data", stamps).describe()
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -54,7 +54,8 @@ SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # the bank toward the live engine has one home, the aircraft file (thesis §5.3, FAR 25.149)
-OEI_BANK_DEG = math.degrees(load_aircraft().limits.bank_toward_live_engine_rad)
+AIRCRAFT = load_aircraft()
+OEI_BANK_DEG = math.degrees(AIRCRAFT.limits.bank_toward_live_engine_rad)
 SPIN_EVERY_PUBLISHES = 5
 
 def _range(lo: float, hi: float) -> dict:
@@ -132,7 +133,7 @@ class SimBridgeNode(Node):
         self.advised_altitude_m = float("nan")
         self.faults = FaultInjector()
         self.frame_id = str(p("frame_id"))
-        self.engine_sides = load_aircraft().propulsion.engine_sides
+        self.engine_sides = AIRCRAFT.propulsion.engine_sides
         self.get_logger().info(
             f"JSBSim 737 at {ic.altitude_m:.0f} m, gross {ic.gross_mass_kg:.0f} kg, "
             f"real_time_factor {self.rtf:g}" +

@@ -2,18 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 from rclpy.serialization import deserialize_message
 
-from oei_advisor.bag.reader import BagMessage, stream_topics
-from oei_advisor.ros.message_types import message_class
-
-
-def deserialized(messages: list[BagMessage] | Iterator[BagMessage], cls: type) -> list[Any]:
-    return [deserialize_message(m.data, cls) for m in messages]
+from oei_advisor.bag.reader import stream_topics
 
 
 def topic_series(bag_path: str | Path, topics: dict[str, type]) -> dict[str, list[Any]]:
@@ -23,6 +17,3 @@ def topic_series(bag_path: str | Path, topics: dict[str, type]) -> dict[str, lis
         out[m.topic].append(deserialize_message(m.data, topics[m.topic]))
     return out
 
-
-def decode(m: BagMessage) -> Any:
-    return deserialize_message(m.data, message_class(m.type_name))
