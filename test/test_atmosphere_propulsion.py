@@ -89,7 +89,7 @@ def test_table30_rows_are_mach_and_columns_thrust_ratio() -> None:
     # A, B, C for that row's Mach: this is what fixes the reading "rows = Mach". Tolerance 0.03.
     # Table 31's M 0.85 row is the exception: its B (-1.29) does not fit its own Table 30 row
     # (least squares gives -1.19; the printed quadratic misses the row by 0.057 at 0.8), a
-    # thesis slip. The model does not use Table 31 (it uses Fig. 87 or Table 30 directly).
+    # thesis slip. The corrected model recomputes these coefficients from Table 30.
     for mach, row in TABLE30.items():
         a, b, c = np.polyfit(TABLE30_TAU, row, 2)
         want = TABLE31[mach]
@@ -100,13 +100,28 @@ def test_table30_rows_are_mach_and_columns_thrust_ratio() -> None:
 
 
 def test_sfc_table_model_reproduces_table30_nodes() -> None:
+    """The corrected variant's SFC is Eq. 5 on Table 30's rows: within 0.01 /h of every Table 30
+    node (the quadratic's least-squares residual; the largest is 0.0083 at M 0.65)."""
     model = PerformanceModel(variant="corrected")
     atm = isa(0.0)   # θ = δ = 1: thrust ratio = FN/FN*, SFC = cf·θ^x·table
     cf = model.variant.sfc_correction_factor
     for mach, row in TABLE30.items():
         thrust = np.array(TABLE30_TAU) * model.aircraft.propulsion.static_thrust_sea_level_n
         got = model.propulsion.sfc_per_h(mach, atm, thrust) / cf
-        assert np.allclose(got, row, atol=1e-9)
+        assert np.allclose(got, row, atol=0.01), mach
+
+
+@pytest.mark.parametrize("mach", [0.0, 0.25, 0.45, 0.65, 0.95])
+def test_sfc_table_model_has_table31_coefficients(mach: float) -> None:
+    """Table 31: the Eq. 5 coefficients A, B, C per Mach. The corrected SFC at that Mach, read
+    at three thrust ratios, is the quadratic with those coefficients (to 1e-5; the M 0.85 row
+    of Table 31 is misprinted, see test_table30_rows_are_mach_and_columns_thrust_ratio)."""
+    model = PerformanceModel(variant="corrected")
+    cf = model.variant.sfc_correction_factor
+    tau = np.array([0.3, 0.5, 0.7])
+    thrust = tau * model.aircraft.propulsion.static_thrust_sea_level_n
+    got = model.propulsion.sfc_per_h(mach, isa(0.0), thrust) / cf
+    assert tuple(np.polyfit(tau, got, 2)) == pytest.approx(TABLE31[mach], abs=1e-5)
 
 
 def test_sfc_fit_matches_published_cruise_sfc_order() -> None:

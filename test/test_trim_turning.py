@@ -87,11 +87,14 @@ def test_left_engine_out_mirrors_right(model: PerformanceModel) -> None:
     assert tl.right.rudder_rad == pytest.approx(-tr.left.rudder_rad, abs=1e-12)
 
 
-@pytest.mark.parametrize("bank_deg", [10.0, 30.0, 60.0])
+@pytest.mark.parametrize("bank_deg", [10.0, 30.0, 45.0, 60.0])
 def test_table24_bank_toward_live_engine_is_better(model: PerformanceModel,
                                                    bank_deg: float) -> None:
     """Table 24 / §6.5.2 (qualitative): with the right engine out, banking toward the live
-    (left) engine needs less rudder and gives a lower Vmca than banking toward the dead one."""
+    (left) engine needs less rudder and gives a lower Vmca than banking toward the dead one.
+    (The thesis variant has no straight-flight trim at 60°: the next test.)"""
+    if bank_deg == 60.0 and model.name == "thesis":
+        return
     bank = math.radians(bank_deg)
     toward_live = model.level_flight(0.40, H10, 62820.0, EngineOut.RIGHT, bank_rad=-bank)
     toward_dead = model.level_flight(0.40, H10, 62820.0, EngineOut.RIGHT, bank_rad=bank)
@@ -99,6 +102,20 @@ def test_table24_bank_toward_live_engine_is_better(model: PerformanceModel,
     turn = preferred_turn(model, 0.40, H10, 62820.0, EngineOut.RIGHT, bank)
     assert turn.left.min_control_tas_mps < turn.right.min_control_tas_mps
     assert abs(turn.left.yawing_moment_to_balance_nm) < abs(turn.right.yawing_moment_to_balance_nm)
+
+
+def test_no_straight_flight_trim_at_60_deg_bank_is_nan_and_beyond_limits() -> None:
+    """At 60° of bank in straight flight the sideslip the bank needs (~40-60°) makes the
+    controls' trim drag outgrow any thrust: the drag balance has no root. The model says so
+    (NaN, and the trim check names the limit) instead of a number from an unconverged
+    iteration (the pre-issue-11 core gave 36° and 77° of rudder, 1,800 % trim drag)."""
+    from oei_advisor.perf.point import trim_state
+    model = PerformanceModel(variant="thesis")         # its 9 m engine arm (Table 13)
+    bank = math.radians(60.0)
+    for sign in (-1.0, 1.0):
+        lf = model.level_flight(0.40, H10, 62820.0, EngineOut.RIGHT, bank_rad=sign * bank)
+        assert math.isnan(float(lf.rudder_rad)) and math.isnan(float(lf.drag_n))
+        assert trim_state(model, lf).limiting_surface != ""
 
 
 def test_table25_coordinated_turn_needs_more_controls_than_trim(model: PerformanceModel) -> None:

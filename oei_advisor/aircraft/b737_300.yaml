@@ -180,10 +180,10 @@ propulsion:
   # Maximum continuous (MCT) over the chart's maximum-cruise thrust, for the live engine when
   # one is out (corrected variant). Calibrated, `oei-perf calibrate`, on the flight manual's OEI
   # altitude capability quoted in thesis §5.7.4 (12,300 ft at 60 t, MCT, 100 ft/min residual,
-  # ISA+10): 0.993. Jenkinson's max climb is 6-10 % above max cruise, but the generic
+  # ISA+10): 0.990 (0.993 with the bilinear tables before issue 11). Jenkinson's max climb is 6-10 % above max cruise, but the generic
   # BPR-6.5 chart's max-cruise line already sits at the CFM56-3's MCT at these altitudes.
   # This is not Table 22 data (the OEI cruise rows stay an independent check).
-  max_continuous_over_cruise: 0.993
+  max_continuous_over_cruise: 0.9897
   # Engine sides by index (index 0 = the left-most engine, as in oei_advisor_msgs/EngineStatus).
   engine_sides: [left, right]
   # Physical bounds of the engine signals, for input validation (a value outside is a failed
@@ -236,19 +236,26 @@ variants:
     description: >-
       Physically consistent model: SFC at the true thrust required, compressibility drag rise,
       windmilling drag, live engine at maximum continuous thrust with one engine out.
-    thrust_model: table                # bilinear in (σ, M) on Table 28, no polynomial fit
-    sfc_model: table                   # bilinear in (M, FN/δFN*) on Table 30
+    thrust_model: table                # Table 28 in (σ, M), no polynomial fit
+    sfc_model: table                   # Table 30 in (M, FN/δFN*)
+    # Smooth tables (issue 11): thrust a bicubic spline through Table 28; SFC Eq. 5 itself,
+    # the quadratic in thrust ratio per Mach row of Table 30 (= Table 31), splined in Mach. The
+    # bilinear interpolation's kinks made the best speeds jump 3-6 % per 1,000 ft and run
+    # backwards with altitude. `bilinear` remains selectable for comparison.
+    table_interpolation: smooth
     sfc_thrust_basis: thrust_required
     # Calibrated on the AEO manual rows only (thesis Table 21: 35/30/20/10 kft, 60 t -> 50 t),
     # least squares on log(S.R): oei_advisor/perf/calibration.py, `oei-perf calibrate`.
-    # Residuals after the fit: within ±0.2 % on the four rows. Table 22 (OEI) is never used for
+    # Residuals after the fit: within ±0.6 % on the four rows. Table 22 (OEI) is never used for
     # fitting; it is the independent check (all five rows within 5 %, see the README).
-    # The SFC temperature exponent comes out at 0.31 instead of App. D's 0.606: with SFC at the
+    # The SFC temperature exponent comes out at 0.38 instead of App. D's 0.606: with SFC at the
     # true thrust, the chart data's θ^0.606 over-predicts the low-altitude burn of the CFM56-3.
-    sfc_correction_factor: 1.4256
-    sfc_theta_exponent: 0.3065
+    # (Refitted for the smooth tables, issue 11: with bilinear tables the fit was cf 1.4256,
+    # x 0.3065, Mdd 0.796, residuals ±0.2 %.)
+    sfc_correction_factor: 1.4477
+    sfc_theta_exponent: 0.3764
     compressibility_drag: true
-    drag_divergence_mach: 0.796
+    drag_divergence_mach: 0.7795
     windmilling_drag: true
     oei_thrust_rating: max_continuous
     vmca_method: lateral_trim          # rudder-limited speed from the Eq. 20 solution

@@ -199,6 +199,7 @@ class Variant:
     description: str = ""
     thrust_model: str = "fit"
     sfc_model: str = "fit"
+    table_interpolation: str = "smooth"
     sfc_thrust_basis: str = "thrust_required"
     sfc_correction_factor: float = _r(0.5, 3.0, 1.425)
     sfc_theta_exponent: float = _r(0.0, 1.5, math.nan)   # NaN: the engine data's exponent
@@ -217,6 +218,7 @@ class Variant:
 VARIANT_CHOICES: dict[str, tuple[str, ...]] = {
     "thrust_model": ("fit", "table"),
     "sfc_model": ("fit", "table"),
+    "table_interpolation": ("smooth", "bilinear"),
     "sfc_thrust_basis": ("zero_lift_drag", "thrust_required"),
     "oei_thrust_rating": ("max_cruise", "max_continuous"),
     "vmca_method": ("closed_form", "lateral_trim"),

@@ -51,6 +51,9 @@ class Aerodynamics:
         chord1 = cr * (1 - (1 - lam) * eta1)
         self.aileron_flapped_area_m2 = (chord0 + chord1) * (eta1 - eta0) * wing.span_m / 2
         self.aileron_arm_m = 0.5 * (eta0 + eta1) * wing.span_m / 2
+        per_cl = 1.0 / (10.0 * np.cos(wing.sweep_quarter_chord_rad) ** 3)
+        self._mcrit_terms = (float(per_cl), float(variant.drag_divergence_mach +
+                                                  per_cl * MDD_REFERENCE_CL - LOCK_OFFSET))
 
     # -- clean polar ------------------------------------------------------------------------
     def wave_drag_coefficient(self, mach: ArrayLike, cl: ArrayLike) -> np.ndarray:
@@ -59,19 +62,23 @@ class Aerodynamics:
         m = np.asarray(mach, dtype=float)
         if not self.variant.compressibility_drag:
             return np.zeros(np.broadcast(m, np.asarray(cl)).shape)
-        cos_sweep = np.cos(self.ac.geometry.wing.sweep_quarter_chord_rad)
-        mdd = self.variant.drag_divergence_mach - (np.asarray(cl) - MDD_REFERENCE_CL) / (
-            10.0 * cos_sweep**3
-        )
-        excess = np.maximum(m - (mdd - LOCK_OFFSET), 0.0)
+        # Mcrit = Mdd(CL) - Lock offset, Mdd(CL) = Mdd,ref - (CL - CL_ref)/(10 cos³Λ)
+        per_cl, at_zero_cl = self._mcrit_terms
+        excess = np.maximum(m - at_zero_cl + per_cl * np.asarray(cl), 0.0)
         a = self.ac.aero
+        if a.wave_drag_exponent == 4.0:
+            e2 = excess * excess
+            return a.wave_drag_coefficient * (e2 * e2)
         return a.wave_drag_coefficient * excess**a.wave_drag_exponent
 
     def clean_drag_coefficient(self, cl: ArrayLike, mach: ArrayLike) -> np.ndarray:
         """CD = CD0 + K CL² (Eq. 6, Table 9 clean) + wave drag."""
         a = self.ac.aero
         cl = np.asarray(cl, dtype=float)
-        return a.cd0_clean + a.k_induced_clean * cl**2 + self.wave_drag_coefficient(mach, cl)
+        polar = a.cd0_clean + a.k_induced_clean * (cl * cl)
+        if not self.variant.compressibility_drag:
+            return polar
+        return polar + self.wave_drag_coefficient(mach, cl)
 
     # -- windmilling engine ---------------------------------------------------------------
     def windmilling_drag_coefficient(self, mach: ArrayLike) -> np.ndarray:
@@ -94,6 +101,24 @@ class Aerodynamics:
     def _profile_increment(self, deflection_rad: ArrayLike) -> np.ndarray:
         """ΔCdp of a plain flap vs deflection (the thesis's Fig. 33, as k δ²)."""
         return self.ac.aero.plain_flap_profile_drag_per_rad2 * np.asarray(deflection_rad) ** 2
+
+    def control_drag_weights(self) -> tuple[float, float, float]:
+        """(w_r, w_a, w_y) with ΔCD = w_r δr² + w_a δa² + w_y CY², the same Eq. 2/3/27 terms as
+        :meth:`control_drag` written as one quadratic form: the OEI trim solves it in closed
+        form (:mod:`oei_advisor.perf.trim`)."""
+        g = self.ac.geometry
+        a = self.ac.aero
+        s = self.s_ref_m2
+        fin = g.vertical_tail
+        k = a.plain_flap_profile_drag_per_rad2
+        w_r = k * np.cos(fin.sweep_quarter_chord_rad) * fin.area_m2 / s
+        panel = s * self.span_m * a.cl_delta_a_per_rad / (self.aileron_arm_m *
+                                                            self.aileron_flapped_area_m2)
+        w_a = k * np.cos(g.wing.sweep_quarter_chord_rad) * self.aileron_flapped_area_m2 / s + \
+            a.k_induced_clean * panel**2 * self.aileron_flapped_area_m2 / s
+        w_y = (s / fin.area_m2) ** 2 / (np.pi * a.surface_span_efficiency * fin.aspect_ratio) * \
+            fin.area_m2 / s
+        return float(w_r), float(w_a), float(w_y)
 
     def control_drag(
         self, aileron_rad: ArrayLike, rudder_rad: ArrayLike, side_force_coefficient: ArrayLike

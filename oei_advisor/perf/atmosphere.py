@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -50,6 +51,8 @@ def isa(altitude_m: ArrayLike, delta_isa_k: float = 0.0) -> Atmosphere:
 
     ``delta_isa_k`` offsets the temperature at constant pressure (ISA+ΔT days).
     """
+    if isinstance(altitude_m, float | int) and not isinstance(altitude_m, bool):
+        return _isa_scalar(float(altitude_m), float(delta_isa_k))
     h = np.asarray(altitude_m, dtype=float)
     t_std = np.where(h <= TROPOPAUSE_M, T0_K + LAPSE_KPM * h, T_TROPOPAUSE_K)
     p = np.where(
@@ -62,6 +65,22 @@ def isa(altitude_m: ArrayLike, delta_isa_k: float = 0.0) -> Atmosphere:
     rho = p / (R_AIR_JPKGK * t)
     a = np.sqrt(GAMMA_AIR * R_AIR_JPKGK * t)
     return Atmosphere(h, t, p, rho, a)
+
+
+_P_EXPONENT = -G0_MPS2 / (LAPSE_KPM * R_AIR_JPKGK)
+
+
+def _isa_scalar(h: float, delta_isa_k: float) -> Atmosphere:
+    """:func:`isa` for one altitude, in floats (the same formulas; a solve calls it often)."""
+    if h <= TROPOPAUSE_M:
+        t_std = T0_K + LAPSE_KPM * h
+        p = P0_PA * (min(t_std, T0_K * 2) / T0_K) ** _P_EXPONENT
+    else:
+        t_std = T_TROPOPAUSE_K
+        p = P_TROPOPAUSE_PA * math.exp(-G0_MPS2 * (h - TROPOPAUSE_M) /
+                                       (R_AIR_JPKGK * T_TROPOPAUSE_K))
+    t = t_std + delta_isa_k
+    return Atmosphere(h, t, p, p / (R_AIR_JPKGK * t), math.sqrt(GAMMA_AIR * R_AIR_JPKGK * t))
 
 
 def pressure_altitude_from_pressure(pressure_pa: ArrayLike) -> np.ndarray:

@@ -1,5 +1,6 @@
 """Range and endurance: the three Breguet schedules (Eq. 17/18, 28/29, 30/31), the
-weight-step integration (Eq. 32-35) and the optimum range and endurance speeds."""
+weight-step integration (Eq. 32-35) and the optimum range and endurance speeds, read off a
+condition's solution (:func:`optimum_of`)."""
 
 from __future__ import annotations
 
@@ -8,11 +9,16 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.optimize import minimize_scalar
 
 from oei_advisor.perf.atmosphere import G0_MPS2, dynamic_pressure_pa, isa
-from oei_advisor.perf.envelope import SpeedEnvelope, speed_envelope
+from oei_advisor.perf.envelope import SpeedEnvelope, envelope_of
 from oei_advisor.perf.model import EngineOut, LevelFlight, PerformanceModel
+from oei_advisor.perf.solution import (
+    ConditionSolution,
+    FlightCondition,
+    quadratic_weights,
+    solve,
+)
 
 
 class Schedule(enum.Enum):
@@ -173,51 +179,87 @@ def usable_speed_range(envelope: SpeedEnvelope, model: PerformanceModel) -> tupl
     return lo, hi
 
 
+def _breguet_on_grid(sol: ConditionSolution, schedule: Schedule) -> CruiseResult:
+    """Eq. 17/18 on the solution's Mach grid from its initial- and mid-mass rows (the other
+    schedules fly other conditions along the cruise: they are solved by :func:`breguet`).
+    Kept on the solution: both optima read the same arrays."""
+    memo = sol.__dict__.setdefault("_breguet", {})
+    if schedule not in memo:
+        memo[schedule] = _breguet_arrays(sol, schedule)
+    return memo[schedule]
+
+
+def _breguet_arrays(sol: ConditionSolution, schedule: Schedule) -> CruiseResult:
+    c = sol.condition
+    if schedule is not Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED:
+        return breguet(sol.model, sol.mach, c.altitude_m, c.mass_kg, c.final_mass_kg,
+                       c.engine_out, schedule)
+    lf = sol.cruise
+    row = sol.row
+
+    model = sol.model
+    s = model.wing_area_m2
+    k = model.aircraft.aero.k_induced_clean
+    qs = row(lf.dynamic_pressure_pa, 0) * s
+    drag_mid, ff_mid = row(lf.drag_n, 1), row(lf.fuel_flow_kgps, 1)
+    cl_mid = row(lf.cl, 1)
+    cd0 = drag_mid / qs - k * cl_mid**2
+    thrust_specific = ff_mid * G0_MPS2 / drag_mid
+    wi, wf = c.mass_kg * G0_MPS2, c.final_mass_kg * G0_MPS2
+    with np.errstate(invalid="ignore", divide="ignore"):
+        root = np.sqrt(k / cd0)
+        span = np.arctan(wi / qs * root) - np.arctan(wf / qs * root)
+        endurance = span / (thrust_specific * np.sqrt(k * cd0))
+    v = row(lf.tas_mps, 0)
+    ff = row(lf.fuel_flow_kgps, 0)
+    return CruiseResult(sol.mach, v, v * endurance, endurance, v / ff, ff)
+
+
+def optimum_of(sol: ConditionSolution, objective: Objective, envelope: SpeedEnvelope,
+               schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
+               perf_factor: float = 1.0) -> Optimum:
+    """Best-range or best-endurance Mach within the usable speed range, read off the
+    solution's Mach grid: the best grid point inside the range, the vertex of the parabola
+    through it and its neighbours, clamped to the range; the figures there by quadratic
+    interpolation. With no fuel to burn the instantaneous optimum (Eq. 33 / Eq. 35)."""
+    model, c = sol.model, sol.condition
+    lo, hi = usable_speed_range(envelope, model)
+    if not np.isfinite(lo):
+        nan = float("nan")
+        return Optimum(objective, nan, nan, nan, nan, nan, nan, False, "")
+    res = _breguet_on_grid(sol, schedule)
+    # With no fuel to burn (mass_final = mass_initial) range and endurance are zero at every
+    # speed; the optimum is then the limit of a vanishing burn: the best instantaneous specific
+    # range (Eq. 33) or specific endurance (Eq. 35), not the lowest speed of a flat zero.
+    instantaneous = c.mass_kg - c.final_mass_kg < MIN_FUEL_FOR_BREGUET_KG
+    if instantaneous:
+        values = res.specific_range_mpkg if objective is Objective.RANGE else \
+            1.0 / res.fuel_flow_kgps
+    else:
+        values = res.range_m if objective is Objective.RANGE else res.endurance_s
+    grid = sol.mach
+    inside = np.flatnonzero((grid >= lo) & (grid <= hi) & np.isfinite(values))
+    if inside.size == 0:
+        i = int(np.clip(np.searchsorted(grid, 0.5 * (lo + hi)), 1, grid.size - 2))
+    else:
+        i = int(inside[np.argmax(values[inside])])
+    mach = float(np.clip(_parabolic_vertex(grid, values, i), lo, hi))
+    j, w = quadratic_weights(grid, mach)
+    take = slice(j - 1, j + 2)
+    tas, rng, end = (float(x[take] @ w) for x in (res.tas_mps, res.range_m, res.endurance_s))
+    sr, ff = (float(x[take] @ w) for x in (res.specific_range_mpkg, res.fuel_flow_kgps))
+    tol = 2e-3
+    limited = "low" if mach - lo < tol else ("high" if hi - mach < tol else "")
+    return Optimum(objective, mach, tas, rng / perf_factor, end / perf_factor,
+                   sr / perf_factor, ff * perf_factor, True, limited)
+
+
 def optimum(model: PerformanceModel, objective: Objective, altitude_m: float,
             mass_initial_kg: float, mass_final_kg: float,
             engine_out: EngineOut = EngineOut.NONE,
             schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
-            envelope: SpeedEnvelope | None = None, perf_factor: float = 1.0,
-            n_grid: int = 40, refine: bool = True) -> Optimum:
-    """Best-range or best-endurance Mach within the usable speed range: a grid, then a bounded
-    scipy refinement around the best grid point (``refine``), or, for the on-board advisor's
-    hot path, the vertex of the parabola through the best grid point and its neighbours."""
-    env = envelope or speed_envelope(model, altitude_m, mass_initial_kg, engine_out)
-    lo, hi = usable_speed_range(env, model)
-    if not np.isfinite(lo):
-        nan = float("nan")
-        return Optimum(objective, nan, nan, nan, nan, nan, nan, False, "")
-
-    def evaluate(m: ArrayLike) -> CruiseResult:
-        res = breguet(model, m, altitude_m, mass_initial_kg, mass_final_kg, engine_out, schedule)
-        return CruiseResult(res.mach, res.tas_mps, res.range_m / perf_factor,
-                            res.endurance_s / perf_factor, res.specific_range_mpkg / perf_factor,
-                            res.fuel_flow_kgps * perf_factor)
-
-    # With no fuel to burn (mass_final = mass_initial) range and endurance are zero at every
-    # speed; the optimum is then the limit of a vanishing burn: the best instantaneous specific
-    # range (Eq. 33) or specific endurance (Eq. 35), not the lowest speed of a flat zero.
-    instantaneous = mass_initial_kg - mass_final_kg < MIN_FUEL_FOR_BREGUET_KG
-
-    def score(res: CruiseResult) -> np.ndarray:
-        if instantaneous:
-            return res.specific_range_mpkg if objective is Objective.RANGE else \
-                1.0 / res.fuel_flow_kgps
-        return res.range_m if objective is Objective.RANGE else res.endurance_s
-
-    grid = np.linspace(lo, hi, n_grid)
-    values = score(evaluate(grid))
-    i = int(np.nanargmax(values))
-    a, b = grid[max(i - 1, 0)], grid[min(i + 1, n_grid - 1)]
-    if refine:
-        best = minimize_scalar(lambda x: -float(score(evaluate(x))), bounds=(a, b),
-                               method="bounded", options={"xatol": 1e-4})
-        mach = float(best.x) if -best.fun >= values[i] else float(grid[i])
-    else:
-        mach = _parabolic_vertex(grid, values, i)
-    res = evaluate(mach)
-    tol = 2e-3
-    limited = "low" if mach - lo < tol else ("high" if hi - mach < tol else "")
-    return Optimum(objective, mach, float(res.tas_mps), float(res.range_m),
-                   float(res.endurance_s), float(res.specific_range_mpkg),
-                   float(res.fuel_flow_kgps), True, limited)
+            envelope: SpeedEnvelope | None = None, perf_factor: float = 1.0) -> Optimum:
+    """Best-range or best-endurance Mach at one condition (solve, then :func:`optimum_of`)."""
+    sol = solve(model, FlightCondition(altitude_m, mass_initial_kg, engine_out,
+                                       usable_fuel_kg=mass_initial_kg - mass_final_kg))
+    return optimum_of(sol, objective, envelope or envelope_of(sol), schedule, perf_factor)

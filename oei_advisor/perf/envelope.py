@@ -1,6 +1,7 @@
 """Speed envelope and altitude capability: Vstall (Eq. 14), Vmca (Eq. 26), Vmin/Vmax from
 thrust available = drag (§4.8.1, §5.5), the certified Vmo/Mmo, and the ceiling / drift-down
-altitude."""
+altitude, each read off a condition's solution (:mod:`oei_advisor.perf.solution`). The
+``*_of(solution)`` functions read; the others are one-call conveniences that solve first."""
 
 from __future__ import annotations
 
@@ -9,14 +10,15 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from oei_advisor.perf.atmosphere import G0_MPS2, Atmosphere, isa, mach_from_cas
+from oei_advisor.perf.atmosphere import G0_MPS2, isa, mach_from_cas
 from oei_advisor.perf.model import EngineOut, PerformanceModel
-
-MACH_FLOOR = 0.10                  # lowest Mach the sweeps consider
-VMCA_GRID_POINTS = 341
-CEILING_SEARCH_M = (0.0, 13_000.0)
-CEILING_LEVELS = 14
-CEILING_MACH_POINTS = 48
+from oei_advisor.perf.solution import (
+    DEFAULT_TURN_BANK_RAD,
+    MACH_FLOOR,
+    ConditionSolution,
+    FlightCondition,
+    solve,
+)
 
 
 @dataclass(frozen=True)
@@ -100,15 +102,22 @@ def best_glide_tas_mps(model: PerformanceModel, altitude_m: float, mach: float,
     return float(np.sqrt(2 * w / (float(atm.density_kgpm3) * model.wing_area_m2 * cl)))
 
 
-def _control_excess(model: PerformanceModel, mach: ArrayLike, altitude_m: float, mass_kg: float,
-                    engine_out: EngineOut, bank_rad: float | None, atm: Atmosphere) -> np.ndarray:
-    """max(|δr|/δr,max, |δa|/δa,max) - 1 with the live engine at its full rating."""
-    thrust = model.propulsion.available_thrust_n(mach, atm, one_engine_out=True)
-    lf = model.level_flight(mach, altitude_m, mass_kg, engine_out, atm=atm, bank_rad=bank_rad,
-                            live_thrust_n=thrust)
-    lim = model.aircraft.limits
-    return np.maximum(np.abs(lf.rudder_rad) / lim.rudder_rad,
-                      np.abs(lf.aileron_rad) / lim.aileron_rad) - 1.0
+def vmca_from_excess(control_mach: np.ndarray, excess: np.ndarray,
+                     speed_of_sound_mps: float) -> float:
+    """The lowest speed at which the control demand is within the limits (excess <= 0), by
+    linear interpolation on the control grid; inf when no speed on it is controllable."""
+    ok = excess <= 0
+    if not ok.any():
+        return float("inf")
+    first = int(np.argmax(ok))
+    if first == 0:
+        return float(control_mach[0] * speed_of_sound_mps)
+    m0, m1 = control_mach[first - 1], control_mach[first]
+    e0, e1 = excess[first - 1], excess[first]
+    return float((m0 + (m1 - m0) * e0 / (e0 - e1)) * speed_of_sound_mps)
+
+
+VMCA_ROW = {None: 0, "left": 1, "right": 2}
 
 
 def vmca_lateral_tas_mps(model: PerformanceModel, altitude_m: float, mass_kg: float,
@@ -119,20 +128,12 @@ def vmca_lateral_tas_mps(model: PerformanceModel, altitude_m: float, mass_kg: fl
     rating) and the configured bank toward it (or ``bank_rad``)."""
     if engine_out is EngineOut.NONE:
         return float("nan")
-    atm = isa(altitude_m)
-    grid = np.linspace(0.05, 0.9, VMCA_GRID_POINTS)
-    excess = _control_excess(model, grid, altitude_m, mass_kg, engine_out, bank_rad, atm)
-    ok = excess <= 0
-    if not ok.any():
-        return float("inf")
-    first = int(np.argmax(ok))
-    if first == 0:
-        return float(grid[0] * atm.speed_of_sound_mps)
-    # the control excess is smooth in Mach: linear interpolation on the 0.0025-Mach grid
-    m0, m1 = grid[first - 1], grid[first]
-    e0, e1 = excess[first - 1], excess[first]
-    root = m0 + (m1 - m0) * e0 / (e0 - e1)
-    return float(root * atm.speed_of_sound_mps)
+    cond = FlightCondition(altitude_m, mass_kg, engine_out,
+                           turn_bank_rad=abs(bank_rad) if bank_rad is not None else
+                           DEFAULT_TURN_BANK_RAD)
+    sol = solve(model, cond)
+    row = 0 if bank_rad is None else (1 if bank_rad < 0 else 2)
+    return vmca_from_excess(sol.control_mach, sol.control_excess[row], sol.speed_of_sound_mps)
 
 
 def vmca_tas_mps(model: PerformanceModel, altitude_m: float, mass_kg: float,
@@ -140,9 +141,8 @@ def vmca_tas_mps(model: PerformanceModel, altitude_m: float, mass_kg: float,
     """Vmca by the variant's method (closed form Eq. 26, or the lateral-trim solution)."""
     if engine_out is EngineOut.NONE:
         return float("nan")
-    if model.variant.vmca_method == "closed_form":
-        return float(vmca_closed_form_tas_mps(model, altitude_m))
-    return vmca_lateral_tas_mps(model, altitude_m, mass_kg, engine_out)
+    return envelope_of(solve(model, FlightCondition(altitude_m, mass_kg, engine_out))).vmca_mach \
+        * float(isa(altitude_m).speed_of_sound_mps)
 
 
 def _crossings(grid: np.ndarray, f: np.ndarray) -> tuple[float, float, bool]:
@@ -162,66 +162,49 @@ def _crossings(grid: np.ndarray, f: np.ndarray) -> tuple[float, float, bool]:
     return low, high, False
 
 
-def speed_envelope(model: PerformanceModel, altitude_m: float, mass_kg: float,
-                   engine_out: EngineOut = EngineOut.NONE, n_grid: int = 120) -> SpeedEnvelope:
-    """Vstall, Vmca, Vmin and Vmax at one altitude and mass (Tables 11, 13, 14)."""
-    atm = isa(altitude_m)
-    a = float(atm.speed_of_sound_mps)
-    grid = np.linspace(MACH_FLOOR, model.variant.sweep_max_mach, n_grid)
-    lf = model.level_flight(grid, altitude_m, mass_kg, engine_out, atm=atm)
-    low, high, capped = _crossings(grid, lf.excess_thrust_n)
+def envelope_of(sol: ConditionSolution) -> SpeedEnvelope:
+    """Vstall, Vmca, Vmin and Vmax (Tables 11, 13, 14), read off the condition's solution."""
+    model, c = sol.model, sol.condition
+    a = sol.speed_of_sound_mps
+    lf = sol.cruise
+    excess = sol.row(np.asarray(lf.excess_thrust_n), 0)
+    low, high, capped = _crossings(sol.mach, excess)
+    if c.engine_out is EngineOut.NONE:
+        vmca = float("nan")
+    elif model.variant.vmca_method == "closed_form":
+        vmca = float(vmca_closed_form_tas_mps(model, c.altitude_m)) / a
+    else:
+        vmca = vmca_from_excess(sol.control_mach, sol.control_excess[0], a) / a
+    stall = float(np.sqrt(2 * c.mass_kg * G0_MPS2 / (float(sol.atm.density_kgpm3) *
+                                                     model.wing_area_m2 *
+                                                     model.aircraft.aero.cl_max_clean))) / a
     return SpeedEnvelope(
-        stall_mach=float(stall_tas_mps(model, altitude_m, mass_kg)) / a,
-        vmca_mach=vmca_tas_mps(model, altitude_m, mass_kg, engine_out) / a,
-        min_level_mach=low, max_level_mach=high, max_level_capped=capped,
-        speed_of_sound_mps=a, max_operating_mach=float(max_operating_mach(model, altitude_m)),
+        stall_mach=stall, vmca_mach=vmca, min_level_mach=low, max_level_mach=high,
+        max_level_capped=capped, speed_of_sound_mps=a,
+        max_operating_mach=float(max_operating_mach(model, c.altitude_m)),
     )
 
 
-def max_excess_thrust_n(model: PerformanceModel, altitude_m: float, mass_kg: float,
-                        engine_out: EngineOut, n_grid: int = 60,
-                        delta_isa_k: float = 0.0) -> tuple[float, float]:
-    """Largest thrust-minus-drag over Mach at one altitude, and the Mach where it occurs."""
-    atm = isa(altitude_m, delta_isa_k)
-    stall = float(stall_tas_mps(model, altitude_m, mass_kg) / atm.speed_of_sound_mps)
-    grid = np.linspace(max(stall, MACH_FLOOR), model.variant.sweep_max_mach, n_grid)
-    excess = model.level_flight(grid, altitude_m, mass_kg, engine_out, atm=atm).excess_thrust_n
-    i = int(np.argmax(excess))
-    return float(excess[i]), float(grid[i])
+def speed_envelope(model: PerformanceModel, altitude_m: float, mass_kg: float,
+                   engine_out: EngineOut = EngineOut.NONE) -> SpeedEnvelope:
+    """Vstall, Vmca, Vmin and Vmax at one altitude and mass (Tables 11, 13, 14)."""
+    return envelope_of(solve(model, FlightCondition(altitude_m, mass_kg, engine_out)))
+
+
+def ceiling_of(sol: ConditionSolution) -> float:
+    """Highest pressure altitude at which level flight (plus the condition's residual rate of
+    climb, e.g. 100 ft/min as in the flight manual's OEI altitude capability) can be sustained
+    at the condition's mass (:attr:`ConditionSolution.ceiling_m`). 0 when even sea level
+    cannot be held (a -inf would hide the reason)."""
+    return sol.ceiling_m
 
 
 def ceiling_m(model: PerformanceModel, mass_kg: float, engine_out: EngineOut = EngineOut.NONE,
               residual_climb_mps: float = 0.0, delta_isa_k: float = 0.0) -> float:
-    """Highest pressure altitude at which level flight (plus an optional residual rate of climb,
-    e.g. 100 ft/min as in the flight manual's OEI altitude capability) can be sustained.
-    Returns 0 when even sea level cannot be held (a -inf would hide the reason)."""
-    weight = mass_kg * G0_MPS2
-
-    def margins(levels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Best excess thrust (less the residual-climb force) at each level, and its Mach."""
-        atm = isa(levels[:, None], delta_isa_k)
-        stall = stall_tas_mps(model, levels, mass_kg) / atm.speed_of_sound_mps[:, 0]
-        frac = np.linspace(0.0, 1.0, CEILING_MACH_POINTS)
-        lo = np.maximum(stall, MACH_FLOOR)[:, None]
-        mach = lo + (model.variant.sweep_max_mach - lo) * frac[None, :]
-        lf = model.level_flight(mach, levels[:, None], mass_kg, engine_out, atm=atm)
-        margin = lf.excess_thrust_n - weight * residual_climb_mps / lf.tas_mps
-        best = np.argmax(margin, axis=1)
-        rows = np.arange(levels.size)
-        return margin[rows, best], mach[rows, best]
-
-    lo, hi = CEILING_SEARCH_M
-    for _ in range(3):                       # coarse, then two zooms around the crossing
-        levels = np.linspace(lo, hi, CEILING_LEVELS)
-        values, _ = margins(levels)
-        if values[0] < 0:
-            return float(lo) if lo > CEILING_SEARCH_M[0] else 0.0
-        if values[-1] >= 0:
-            return float(hi)
-        k = int(np.argmax(values < 0))
-        lo, hi = levels[k - 1], levels[k]
-    v0, v1 = margins(np.array([lo, hi]))[0]
-    return float(lo + (hi - lo) * v0 / (v0 - v1))
+    """The ceiling at this mass (see :func:`ceiling_of`)."""
+    return ceiling_of(solve(model, FlightCondition(0.0, mass_kg, engine_out,
+                                                   residual_climb_mps=residual_climb_mps,
+                                                   delta_isa_k=delta_isa_k)))
 
 
 @dataclass(frozen=True)
@@ -232,14 +215,22 @@ class DriftDown:
     target_tas_mps: float = float("nan")   # that speed as TAS at the TARGET altitude
 
 
+def drift_down_of(sol: ConditionSolution, ceiling: float | None = None) -> DriftDown:
+    """Whether the present altitude can be held; if not, where to level off (the ceiling) and
+    how fast: the speed of the best excess thrust there, read off the altitude grid, within
+    Vmo/Mmo."""
+    c = sol.condition
+    ceiling = ceiling_of(sol) if ceiling is None else ceiling
+    if c.altitude_m <= ceiling:
+        return DriftDown(True, float("nan"), float("nan"))
+    mach = float(min(sol.best_excess_mach_at(ceiling), max_operating_mach(sol.model, ceiling)))
+    return DriftDown(False, ceiling, mach, mach * float(isa(ceiling).speed_of_sound_mps))
+
+
 def drift_down(model: PerformanceModel, altitude_m: float, mass_kg: float,
                engine_out: EngineOut, residual_climb_mps: float = 0.0,
                ceiling: float | None = None) -> DriftDown:
     """Whether the present altitude can be held; if not, where to level off and how fast."""
-    if ceiling is None:
-        ceiling = ceiling_m(model, mass_kg, engine_out, residual_climb_mps)
-    if altitude_m <= ceiling:
-        return DriftDown(True, float("nan"), float("nan"))
-    _, mach = max_excess_thrust_n(model, ceiling, mass_kg, engine_out)
-    mach = float(min(mach, max_operating_mach(model, ceiling)))
-    return DriftDown(False, ceiling, mach, mach * float(isa(ceiling).speed_of_sound_mps))
+    return drift_down_of(solve(model, FlightCondition(altitude_m, mass_kg, engine_out,
+                                                      residual_climb_mps=residual_climb_mps)),
+                         ceiling)

@@ -1,27 +1,32 @@
 """Everything the model says about one flight condition: envelope, ceiling and drift-down,
-both optima, trim and the preferred turn. One call = one advisory's worth of physics."""
+both optima, trim and the turn margins. One call = one solve of the condition
+(:mod:`oei_advisor.perf.solution`), then every answer read off it."""
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from oei_advisor.aircraft.loader import usable_fuel_kg as usable_fuel
 from oei_advisor.perf.atmosphere import isa
-from oei_advisor.perf.cruise import Objective, Optimum, Schedule, optimum
+from oei_advisor.perf.cruise import Objective, Optimum, Schedule, optimum_of
 from oei_advisor.perf.envelope import (
     DriftDown,
     SpeedEnvelope,
-    ceiling_m,
-    drift_down,
-    speed_envelope,
+    ceiling_of,
+    drift_down_of,
+    envelope_of,
 )
 from oei_advisor.perf.model import EngineOut, LevelFlight, PerformanceModel
-from oei_advisor.perf.turning import TurnMargins, turn_margins
-
-DEFAULT_TURN_BANK_RAD = math.radians(20.0)
+from oei_advisor.perf.solution import (
+    DEFAULT_TURN_BANK_RAD,
+    ConditionSolution,
+    FlightCondition,
+    lateral_policy,
+    solve,
+)
+from oei_advisor.perf.turning import TurnMargins, turn_margins_of
 
 
 @dataclass(frozen=True)
@@ -81,6 +86,7 @@ class PointAnalysis:
     turn_margins: TurnMargins
     trim_altitude_m: float = float("nan")     # where the trim applies (the level-off altitude
                                               # in a drift-down)
+    solution: ConditionSolution | None = field(default=None, compare=False, repr=False)
 
     @property
     def warnings(self) -> tuple[str, ...]:
@@ -110,35 +116,45 @@ def default_fuel_on_board_kg(model: PerformanceModel, mass_kg: float) -> float:
     return min(m.fuel_capacity_kg, max(mass_kg - m.max_zero_fuel_kg, 0.0))
 
 
+def trim_of(sol: ConditionSolution, mach: float) -> TrimState:
+    """Trim at one speed of the condition (its bank policy), read off the solution."""
+    return trim_state(sol.model, sol.level_at(mach))
+
+
 def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
                   engine_out: EngineOut = EngineOut.NONE, *, usable_fuel_kg: float | None = None,
                   fuel_on_board_kg: float | None = None,
                   mach: float | None = None, turn_bank_rad: float = DEFAULT_TURN_BANK_RAD,
                   schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
-                  perf_factor: float = 1.0, residual_climb_mps: float = 0.0) -> PointAnalysis:
-    """Envelope + ceiling/drift-down + both optima + trim + turn margins at one condition.
+                  perf_factor: float = 1.0, residual_climb_mps: float = 0.0,
+                  bank_toward_live_engine_rad: float | None = None,
+                  solution: ConditionSolution | None = None) -> PointAnalysis:
+    """Envelope + ceiling/drift-down + both optima + trim + turn margins at one condition:
+    one solve (:func:`oei_advisor.perf.solution.solve`, or the ``solution`` given), every
+    figure read off it.
 
     ``usable_fuel_kg`` is the fuel to burn; by default the fuel on board
     (``fuel_on_board_kg``, else :func:`default_fuel_on_board_kg`) less the reserve
     (:func:`oei_advisor.aircraft.loader.usable_fuel_kg`). With no usable fuel the optima are
     the instantaneous ones. The trim is evaluated at ``mach`` at the present altitude, or by
     default at the best-range Mach, or, when the altitude cannot be held, at the drift-down
-    speed at the level-off altitude; the turn at ``mach`` (default the best-range Mach).
+    speed at the level-off altitude (another condition: its own one-point solve); the turn at
+    ``mach`` (default the best-range Mach).
     """
-    ac = model.aircraft
-    if usable_fuel_kg is None:
-        fob = default_fuel_on_board_kg(model, mass_kg) if fuel_on_board_kg is None else \
-            fuel_on_board_kg
-        usable_fuel_kg = usable_fuel(ac.mass, fob)
-    mass_final = max(mass_kg - usable_fuel_kg, 1.0)
-    env = speed_envelope(model, altitude_m, mass_kg, engine_out)
-    ceiling = ceiling_m(model, mass_kg, engine_out, residual_climb_mps)
-    dd = drift_down(model, altitude_m, mass_kg, engine_out, residual_climb_mps, ceiling)
-    best_r = optimum(model, Objective.RANGE, altitude_m, mass_kg, mass_final, engine_out,
-                     schedule, env, perf_factor, refine=False)
-    best_e = optimum(model, Objective.ENDURANCE, altitude_m, mass_kg, mass_final, engine_out,
-                     schedule, env, perf_factor, refine=False)
-    trim_alt = altitude_m
+    if solution is None:
+        solution = solve(model, condition_for(
+            model, altitude_m, mass_kg, engine_out, usable_fuel_kg=usable_fuel_kg,
+            fuel_on_board_kg=fuel_on_board_kg, turn_bank_rad=turn_bank_rad,
+            residual_climb_mps=residual_climb_mps,
+            bank_toward_live_engine_rad=bank_toward_live_engine_rad))
+    sol = solution
+    cond = sol.condition
+    env = envelope_of(sol)
+    ceiling = ceiling_of(sol)
+    dd = drift_down_of(sol, ceiling)
+    best_r = optimum_of(sol, Objective.RANGE, env, schedule, perf_factor)
+    best_e = optimum_of(sol, Objective.ENDURANCE, env, schedule, perf_factor)
+    trim_alt = cond.altitude_m
     if mach is None:
         if not dd.holdable:
             mach, trim_alt = dd.target_mach, dd.target_altitude_m
@@ -146,10 +162,28 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
             mach = best_r.mach if best_r.feasible else float("nan")
     trim = None
     if np.isfinite(mach):
-        trim = trim_state(model, model.level_flight(mach, trim_alt, mass_kg, engine_out,
-                                                    atm=isa(trim_alt)))
-    turn_mach = best_r.mach if trim_alt != altitude_m else mach
+        if trim_alt == cond.altitude_m:
+            trim = trim_of(sol, mach)
+        else:
+            trim = trim_state(model, model.level_flight(
+                mach, trim_alt, cond.mass_kg, cond.engine_out, atm=isa(trim_alt),
+                **lateral_policy(model, cond)))
+    turn_mach = best_r.mach if trim_alt != cond.altitude_m else mach
     turn_mach = turn_mach if np.isfinite(turn_mach) else 0.45
-    turn = turn_margins(model, turn_mach, altitude_m, mass_kg, engine_out, turn_bank_rad)
-    return PointAnalysis(altitude_m, mass_kg, usable_fuel_kg, engine_out, env, ceiling, dd,
-                         best_r, best_e, trim, turn, trim_alt)
+    turn = turn_margins_of(sol, turn_mach)
+    return PointAnalysis(cond.altitude_m, cond.mass_kg, cond.usable_fuel_kg, cond.engine_out,
+                         env, ceiling, dd, best_r, best_e, trim, turn, trim_alt, sol)
+
+
+def condition_for(model: PerformanceModel, altitude_m: float, mass_kg: float,
+                  engine_out: EngineOut = EngineOut.NONE, *, usable_fuel_kg: float | None = None,
+                  fuel_on_board_kg: float | None = None,
+                  turn_bank_rad: float = DEFAULT_TURN_BANK_RAD, residual_climb_mps: float = 0.0,
+                  bank_toward_live_engine_rad: float | None = None) -> FlightCondition:
+    """The flight condition of :func:`analyse_point`'s arguments (fuel defaults resolved)."""
+    if usable_fuel_kg is None:
+        fob = default_fuel_on_board_kg(model, mass_kg) if fuel_on_board_kg is None else \
+            fuel_on_board_kg
+        usable_fuel_kg = usable_fuel(model.aircraft.mass, fob)
+    return FlightCondition(float(altitude_m), float(mass_kg), engine_out, float(usable_fuel_kg),
+                           bank_toward_live_engine_rad, abs(turn_bank_rad), residual_climb_mps)

@@ -5,15 +5,23 @@ Both come from the bypass-ratio-6.5 engine charts of Jenkinson et al. that the t
 
 * ``fit``: the thesis's second-order fits in Mach (thrust) or thrust ratio (SFC) whose
   coefficients are the Figure 84 / Figure 87 trend lines (Eq. 4 / Eq. 5);
-* ``table``: bilinear interpolation straight on Table 28 / Table 30, which removes the fits'
-  residuals (up to 0.05 in thrust ratio at 25 kft).
+* ``table``: straight on Table 28 / Table 30, which removes the fits' residuals (up to 0.05 in
+  thrust ratio at 25 kft). By default (``table_interpolation: smooth``) the thrust is a bicubic
+  interpolating spline through Table 28, extended linearly beyond it (:class:`SmoothTable`:
+  through every table value, C2 inside, C1 at the edges), and the SFC is Eq. 5 itself, the
+  quadratic in thrust ratio per Mach row of Table 30 (= Table 31), splined in Mach
+  (:class:`Eq5Rows`). ``bilinear`` is kept for comparison only: its kinks at the tables' grid
+  lines made the best speeds jump by 3-6 % per 1,000 ft and run backwards with altitude
+  (issue 11).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.interpolate import RegularGridInterpolator
+from scipy.interpolate import CubicSpline, RegularGridInterpolator
 
 from oei_advisor.aircraft.loader import Propulsion as PropulsionData
 from oei_advisor.aircraft.loader import Variant
@@ -25,20 +33,179 @@ SECONDS_PER_HOUR = 3600.0
 THRUST_RATIO_RANGE = (0.05, 1.1)
 
 
+class SmoothTable:
+    """A table f(x, y) on a rectangular grid as a bicubic interpolating spline: the tensor
+    product of not-a-knot cubic splines along each axis (scipy ``CubicSpline``), so it passes
+    through every node and is C2 inside the table; beyond the grid it continues along the edge
+    tangent, C1, growing only linearly where the table is extrapolated.
+
+    Stored as one bicubic polynomial per cell and evaluated with a handful of vectorised numpy
+    operations (the advisor evaluates it tens of times per advisory)."""
+
+    def __init__(self, x: np.ndarray, y: np.ndarray, values: np.ndarray) -> None:
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        along_x = CubicSpline(x, np.asarray(values, dtype=float), axis=0).c   # (4, nx-1, ny)
+        both = CubicSpline(y, along_x, axis=2).c                              # (4, ny-1, 4, nx-1)
+        # coefficient [power of dy][power of dx] (highest first) of every cell, cell-major
+        ny1 = y.size - 1
+        self._coef = np.ascontiguousarray(both.transpose(0, 2, 3, 1).reshape(16, -1))
+        self._ny1 = ny1
+        self._x, self._y = x, y
+        self._x_range = (float(x[0]), float(x[-1]))
+        self._y_range = (float(y[0]), float(y[-1]))
+        self._grid_cache: dict[bytes, GridSlice] = {}
+
+    def __call__(self, x: ArrayLike, y: ArrayLike) -> np.ndarray:
+        xb, yb = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        xc = np.minimum(np.maximum(xb, self._x_range[0]), self._x_range[1])
+        yc = np.minimum(np.maximum(yb, self._y_range[0]), self._y_range[1])
+        ix = np.minimum(np.searchsorted(self._x, xc, side="right") - 1, self._x.size - 2)
+        iy = np.minimum(np.searchsorted(self._y, yc, side="right") - 1, self._ny1 - 1)
+        dx, dy = xc - self._x[ix], yc - self._y[iy]
+        cell = ix * self._ny1 + iy                                 # broadcasts x against y
+        c = self._coef.take(cell, axis=1).reshape(4, 4, *cell.shape)
+        # Horner in dx for the four powers of dy at once, then in dy
+        rows = ((c[:, 0] * dx + c[:, 1]) * dx + c[:, 2]) * dx + c[:, 3]
+        out = ((rows[0] * dy + rows[1]) * dy + rows[2]) * dy + rows[3]
+        ex, ey = xb - xc, yb - yc
+        if ex.any():
+            d = (3 * c[:, 0] * dx + 2 * c[:, 1]) * dx + c[:, 2]
+            out = out + ex * (((d[0] * dy + d[1]) * dy + d[2]) * dy + d[3])
+        if ey.any():
+            out = out + ey * ((3 * rows[0] * dy + 2 * rows[1]) * dy + rows[2])
+        return out
+
+
+    def on_grid(self, x_grid: np.ndarray) -> GridSlice:
+        """The table on a fixed grid of x, as a cubic in y per point: evaluated at any y
+        (broadcast against the grid) in a few array operations."""
+        key = x_grid.tobytes()
+        hit = self._grid_cache.get(key)
+        if hit is None:
+            hit = GridSlice(self, x_grid)
+            self._grid_cache[key] = hit
+        return hit
+
+
+class GridSlice:
+    """A :class:`SmoothTable` with x fixed to a grid: f(x_i, y) for any y, in y's cells."""
+
+    def __init__(self, table: SmoothTable, x_grid: np.ndarray) -> None:
+        x = np.asarray(x_grid, dtype=float)
+        lo, hi = table._x_range
+        xc = np.minimum(np.maximum(x, lo), hi)
+        ix = np.minimum(np.searchsorted(table._x, xc, side="right") - 1, table._x.size - 2)
+        dx = xc - table._x[ix]
+        ex = x - xc
+        ny1 = table._ny1
+        # per point and y-cell: coefficients in dy (4), from the Horner sum in dx
+        cells = ix[:, None] * ny1 + np.arange(ny1)[None, :]              # (n, ny1)
+        c = table._coef[:, cells].reshape(4, 4, x.size, ny1)
+        d = dx[:, None]
+        base = ((c[:, 0] * d + c[:, 1]) * d + c[:, 2]) * d + c[:, 3]      # (4, n, ny1)
+        coef = base + ex[:, None] * ((3 * c[:, 0] * d + 2 * c[:, 1]) * d + c[:, 2])
+        self._coef = np.ascontiguousarray(coef.transpose(2, 0, 1))        # (ny1, 4, n)
+        # the y-slope beyond the y range comes from the table at the clamped x (no cross
+        # term), as in SmoothTable.__call__
+        self._base = np.ascontiguousarray(base.transpose(2, 0, 1))
+        self._y = table._y
+        self._y_range = table._y_range
+        # a not-a-knot cubic spline through 4 points (or fewer) is a single cubic: its first
+        # cell's polynomial holds on the whole range
+        self._single = table._y.size <= 4
+
+    def __call__(self, y: ArrayLike) -> np.ndarray:
+        yb = np.asarray(y, dtype=float)
+        lo, hi = self._y_range
+        yc = np.minimum(np.maximum(yb, lo), hi)
+        if self._single:
+            iy = 0
+            d = yc - lo
+        elif yc.ndim == 0:
+            iy = min(int(np.searchsorted(self._y, yc, side="right")) - 1, self._y.size - 2)
+            d = float(yc) - float(self._y[iy])
+        else:
+            raise ValueError("a multi-cell grid slice takes one y at a time")
+        c0, c1, c2, c3 = self._coef[iy]
+        out = ((c0 * d + c1) * d + c2) * d + c3
+        ey = yb - yc
+        if ey.any():
+            b0, b1, b2, _ = self._base[iy]
+            out = out + ey * ((3 * b0 * d + 2 * b1) * d + b2)
+        return out
+
+
+class Eq5Rows:
+    """Table 30 in the thesis's own Eq. 5 form: at each Mach row, the least-squares quadratic in
+    the thrust ratio, SFC/θ^x = A τ² + B τ + C (these are Table 31's coefficients: recomputed
+    from Table 30 they match it to 5 digits on five rows; Table 31's M 0.85 row is misprinted),
+    with A, B, C a not-a-knot cubic spline in Mach (C2) instead of the Figure 87 polynomial
+    fits. Beyond the Mach range the coefficients continue along the edge tangent."""
+
+    def __init__(self, mach: np.ndarray, tau: np.ndarray, values: np.ndarray) -> None:
+        self._coef_rows = np.array([np.polyfit(tau, row, 2) for row in values])   # (n, 3)
+        self._spline = CubicSpline(mach, self._coef_rows, axis=0)
+        self._range = (float(mach[0]), float(mach[-1]))
+        self._grid_cache: dict[bytes, Callable[[ArrayLike], np.ndarray]] = {}
+
+    def coefficients(self, mach: ArrayLike) -> np.ndarray:
+        """A, B, C at each Mach (last axis)."""
+        m = np.asarray(mach, dtype=float)
+        mc = np.minimum(np.maximum(m, self._range[0]), self._range[1])
+        c = self._spline(mc)
+        e = m - mc
+        if e.any():
+            c = c + e[..., None] * self._spline(mc, 1)
+        return c
+
+    def __call__(self, mach: ArrayLike, tau: ArrayLike) -> np.ndarray:
+        c = self.coefficients(mach)
+        t = np.asarray(tau, dtype=float)
+        return (c[..., 0] * t + c[..., 1]) * t + c[..., 2]
+
+    def on_grid(self, mach_grid: np.ndarray) -> Callable[[ArrayLike], np.ndarray]:
+        """At a fixed Mach grid (the last axis of the thrust ratio): three arrays, 4 ops."""
+        key = mach_grid.tobytes()
+        hit = self._grid_cache.get(key)
+        if hit is None:
+            a, b, c = np.ascontiguousarray(self.coefficients(mach_grid).T)
+
+            def hit(tau: ArrayLike, a: np.ndarray = a, b: np.ndarray = b,
+                    c: np.ndarray = c) -> np.ndarray:
+                t = np.asarray(tau, dtype=float)
+                return (a * t + b) * t + c
+
+            self._grid_cache[key] = hit
+        return hit
+
+
+class _BilinearTable:
+    """Bilinear interpolation with linear extrapolation (the pre-issue-11 evaluation)."""
+
+    def __init__(self, x: np.ndarray, y: np.ndarray, values: np.ndarray) -> None:
+        self._grid = RegularGridInterpolator((x, y), values, bounds_error=False, fill_value=None)
+
+    def __call__(self, x: ArrayLike, y: ArrayLike) -> np.ndarray:
+        xb, yb = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        return self._grid(np.stack([xb.ravel(), yb.ravel()], -1)).reshape(xb.shape)
+
+
 class Propulsion:
     """Per-engine thrust and SFC for one aircraft and model variant."""
 
     def __init__(self, data: PropulsionData, variant: Variant) -> None:
         self.data = data
         self.variant = variant
-        self._thrust_table = RegularGridInterpolator(
-            (data.cruise_thrust_sigma, data.cruise_thrust_mach), data.cruise_thrust_ratio,
-            bounds_error=False, fill_value=None,
-        )
-        self._sfc_table = RegularGridInterpolator(
-            (data.sfc_table_mach, data.sfc_table_thrust_ratio), data.sfc_table_per_h,
-            bounds_error=False, fill_value=None,
-        )
+        smooth = variant.table_interpolation == "smooth"
+        self._thrust_table = (SmoothTable if smooth else _BilinearTable)(
+            data.cruise_thrust_sigma, data.cruise_thrust_mach, data.cruise_thrust_ratio)
+        self._sfc_table = (Eq5Rows if smooth else _BilinearTable)(
+            data.sfc_table_mach, data.sfc_table_thrust_ratio, data.sfc_table_per_h)
+        # the same thrust spline with Mach first (a tensor-product spline does not depend on
+        # the axis order): sliced on a fixed Mach grid by thrust_on_grid
+        self._thrust_by_mach = SmoothTable(data.cruise_thrust_mach, data.cruise_thrust_sigma,
+                                           data.cruise_thrust_ratio.T) \
+            if smooth else None
 
     # -- thrust ---------------------------------------------------------------------------
     def cruise_thrust_coefficients(self, sigma: ArrayLike) -> tuple[np.ndarray, ...]:
@@ -57,9 +224,35 @@ class Propulsion:
             a, b, c = self.cruise_thrust_coefficients(s)
             ratio = a * m**2 + b * m + c                              # Eq. 4
         else:
-            m_b, s_b = np.broadcast_arrays(m, s)
-            ratio = self._thrust_table(np.stack([s_b.ravel(), m_b.ravel()], -1)).reshape(m_b.shape)
+            ratio = self._thrust_table(s, m)
         return np.maximum(ratio, 0.0)
+
+    def available_thrust_on_grid(self, mach_grid: np.ndarray, atm: Atmosphere,
+                                one_engine_out: bool = False) -> np.ndarray:
+        """:meth:`available_thrust_n` on a fixed Mach grid at one altitude (the same values;
+        with the spline tables, a slice of the table prepared once per grid)."""
+        if self.variant.thrust_model != "table" or self._thrust_by_mach is None or \
+                np.ndim(atm.sigma):
+            return self.available_thrust_n(mach_grid, atm, one_engine_out)
+        ratio = np.maximum(self._thrust_by_mach.on_grid(mach_grid)(float(atm.sigma)), 0.0)
+        scale = self.data.static_thrust_sea_level_n
+        if one_engine_out and self.variant.oei_thrust_rating == "max_continuous":
+            scale = scale * self.data.max_continuous_over_cruise
+        return ratio * scale
+
+    def sfc_on_grid_per_s(self, mach_grid: np.ndarray, atm: Atmosphere,
+                          thrust_per_engine_n: np.ndarray) -> np.ndarray:
+        """:meth:`sfc_per_s` with the Mach on a fixed grid (the last axis of the thrust)."""
+        if self.variant.sfc_model != "table" or not isinstance(self._sfc_table, Eq5Rows) \
+                or np.ndim(atm.theta):
+            return self.sfc_per_s(mach_grid, atm, thrust_per_engine_n)
+        tau = self.thrust_ratio(thrust_per_engine_n, atm)
+        base = self._sfc_table.on_grid(mach_grid)(tau)
+        exponent = self.variant.sfc_theta_exponent
+        if not np.isfinite(exponent):
+            exponent = self.data.sfc_theta_exponent
+        return (self.variant.sfc_correction_factor * atm.theta**exponent / SECONDS_PER_HOUR) * \
+            base
 
     def available_thrust_n(
         self, mach: ArrayLike, atm: Atmosphere, one_engine_out: bool = False
@@ -84,8 +277,9 @@ class Propulsion:
 
     def thrust_ratio(self, thrust_per_engine_n: ArrayLike, atm: Atmosphere) -> np.ndarray:
         """FN/(δ·FN*), the corrected thrust ratio of Table 30's columns."""
-        tau = np.asarray(thrust_per_engine_n) / (atm.delta * self.data.static_thrust_sea_level_n)
-        return np.clip(tau, *THRUST_RATIO_RANGE)
+        tau = np.asarray(thrust_per_engine_n) * (
+            1.0 / (atm.delta * self.data.static_thrust_sea_level_n))
+        return np.minimum(np.maximum(tau, THRUST_RATIO_RANGE[0]), THRUST_RATIO_RANGE[1])
 
     def sfc_per_h(
         self, mach: ArrayLike, atm: Atmosphere, thrust_per_engine_n: ArrayLike
@@ -101,13 +295,12 @@ class Propulsion:
             a, b, c = self.sfc_coefficients(m)
             base = a * tau**2 + b * tau + c
         else:
-            m_b, t_b = np.broadcast_arrays(m, tau)
-            base = self._sfc_table(np.stack([m_b.ravel(), t_b.ravel()], -1)).reshape(m_b.shape)
+            base = self._sfc_table(m, tau)
         exponent = self.variant.sfc_theta_exponent
         if not np.isfinite(exponent):
             exponent = self.data.sfc_theta_exponent
-        theta_term = atm.theta**exponent
-        return self.variant.sfc_correction_factor * theta_term * base
+        scale = self.variant.sfc_correction_factor * atm.theta**exponent
+        return scale * base
 
     def sfc_per_s(
         self, mach: ArrayLike, atm: Atmosphere, thrust_per_engine_n: ArrayLike

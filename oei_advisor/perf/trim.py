@@ -95,6 +95,102 @@ def _inverse(a: AeroData, mode: str) -> np.ndarray:
                                    [a.cn_delta_a_per_rad, a.cn_delta_r_per_rad]]))
 
 
+@dataclass(frozen=True)
+class AffineLateralTrim:
+    """The Eq. 20 solution as affine functions of the thrust yawing-moment coefficient C_N,T:
+    each of β, δa, δr and the side force CY is ``per_w·W/(qS) + const + slope·C_N,T``, with
+    per_w, const and slope per row (small arrays: the mode and the bank), so that a whole grid
+    costs a few array operations. With the bank given the solution is affine; with the sideslip
+    given, φ = asin(-CY/(W/qS)) follows from CY."""
+
+    per_w: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]     # β, δa, δr, CY
+    const: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None
+    slope: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+    weight_over_qs: np.ndarray
+    bank_rad: np.ndarray | None          # given bank; None when the sideslip was given
+    bank_solved: np.ndarray | None = None    # mixed rows: True where β = 0 and φ is solved
+
+    def at(self, yaw_moment_coefficient: ArrayLike) -> LateralTrim:
+        """The trim for this C_N,T."""
+        u = np.asarray(yaw_moment_coefficient, dtype=float)
+        w = self.weight_over_qs
+        values = [p * w + k * u for p, k in zip(self.per_w, self.slope, strict=True)]
+        if self.const is not None:
+            values = [v + c for v, c in zip(values, self.const, strict=True)]
+        beta, da, dr, side = values
+        if self.bank_rad is None or self.bank_solved is not None:
+            solved = np.arcsin(np.minimum(np.maximum(-side / np.maximum(w, 1e-9), -1.0), 1.0))
+            phi = solved if self.bank_rad is None else \
+                np.where(self.bank_solved, solved, self.bank_rad)
+        else:
+            phi = np.broadcast_to(self.bank_rad, np.shape(side))
+        return LateralTrim(beta, da, dr, phi, side)
+
+
+def lateral_trim_affine(
+    a: AeroData,
+    weight_over_qs: ArrayLike,
+    *,
+    bank_rad: ArrayLike | None = None,
+    sideslip_rad: ArrayLike | None = None,
+    roll_moment_coefficient: ArrayLike = 0.0,
+) -> AffineLateralTrim:
+    """Eq. 20 solved once per condition for any C_N,T (a batched linear solve: the matrix is
+    the aircraft's, the right-hand side is affine in C_N,T)."""
+    if (bank_rad is None) == (sideslip_rad is None):
+        raise ValueError("give exactly one of bank_rad or sideslip_rad")
+    w = np.asarray(weight_over_qs, dtype=float)
+    cl_t = np.asarray(roll_moment_coefficient, dtype=float)
+    cy = (a.cy_beta_per_rad, a.cy_delta_a_per_rad, a.cy_delta_r_per_rad)
+    const = None
+    if bank_rad is not None:
+        phi = np.asarray(bank_rad, dtype=float)
+        inv = _inverse(a, "bank")
+        g = -np.sin(phi)
+        # the side-force row: CY = -W/qS sin φ whatever C_N,T
+        per_w = (*(inv[i, 0] * g for i in range(3)), g)
+        slope = (*(-inv[i, 2] for i in range(3)), 0.0)
+        if np.any(cl_t):
+            const = (*(-inv[i, 1] * cl_t for i in range(3)), 0.0 * cl_t)
+    else:
+        beta = np.asarray(sideslip_rad, dtype=float)
+        phi = None
+        inv = _inverse(a, "zero_sideslip")
+        r0, r1 = -cl_t - a.cl_beta_per_rad * beta, -a.cn_beta_per_rad * beta
+        da1, dr1 = -inv[0, 1], -inv[1, 1]
+        per_w = (0.0, 0.0, 0.0, 0.0)
+        slope = (0.0, da1, dr1, cy[1] * da1 + cy[2] * dr1)
+        if np.any(beta) or np.any(cl_t):
+            da0 = inv[0, 0] * r0 + inv[0, 1] * r1
+            dr0 = inv[1, 0] * r0 + inv[1, 1] * r1
+            const = (beta, da0, dr0, cy[0] * beta + cy[1] * da0 + cy[2] * dr0)
+    arr = np.asarray
+    return AffineLateralTrim(tuple(map(arr, per_w)), None if const is None else
+                             tuple(map(arr, const)), tuple(map(arr, slope)), w, phi)
+
+
+def lateral_trim_affine_rows(a: AeroData, weight_over_qs: np.ndarray,
+                             bank_rad: np.ndarray) -> AffineLateralTrim:
+    """Eq. 20 for rows of different lateral modes at once: a finite ``bank_rad`` holds that
+    bank (β solved), a NaN holds zero sideslip (φ solved). ``bank_rad`` is small (one value per
+    row), so the mode costs nothing per point."""
+    w = np.asarray(weight_over_qs, dtype=float)
+    bank = np.asarray(bank_rad, dtype=float)
+    zs = np.isnan(bank)
+    phi = np.where(zs, 0.0, bank)
+    g = -np.sin(phi)
+    inv3, inv2 = _inverse(a, "bank"), _inverse(a, "zero_sideslip")
+    cy = (a.cy_beta_per_rad, a.cy_delta_a_per_rad, a.cy_delta_r_per_rad)
+    # bank given: (β, δa, δr) = inv3[:, 0]·(-W/qS sin φ) - inv3[:, 2]·C_N,T; CY = -W/qS sin φ
+    # zero sideslip: (δa, δr) = -inv2[:, 1]·C_N,T, β = 0, CY = (Cyδa, Cyδr)·(δa, δr)
+    zs_slope = (0.0, -inv2[0, 1], -inv2[1, 1])
+    zs_side = cy[1] * zs_slope[1] + cy[2] * zs_slope[2]
+    per_w = (*(np.where(zs, 0.0, inv3[i, 0] * g) for i in range(3)), np.where(zs, 0.0, g))
+    slope = (*(np.where(zs, zs_slope[i], -inv3[i, 2]) for i in range(3)),
+             np.where(zs, zs_side, 0.0))
+    return AffineLateralTrim(per_w, None, slope, w, phi, zs if zs.any() else None)
+
+
 def lateral_trim(
     a: AeroData,
     weight_over_qs: ArrayLike,
@@ -109,26 +205,11 @@ def lateral_trim(
     Give ``bank_rad`` (solve β, δa, δr) or ``sideslip_rad`` (solve φ, δa, δr); W/(qS) is the
     weight over dynamic pressure times wing area, C_N,T = N_Twme/(q S b) the thrust moment.
     """
-    if (bank_rad is None) == (sideslip_rad is None):
-        raise ValueError("give exactly one of bank_rad or sideslip_rad")
-    w = np.asarray(weight_over_qs, dtype=float)
-    cn_t = np.asarray(yaw_moment_coefficient, dtype=float)
-    cl_t = np.asarray(roll_moment_coefficient, dtype=float)
-    if bank_rad is not None:
-        phi = np.asarray(bank_rad, dtype=float)
-        rhs = np.stack(np.broadcast_arrays(-w * np.sin(phi), -cl_t, -cn_t), axis=-1)
-        x = rhs @ _inverse(a, "bank").T
-        beta, da, dr = x[..., 0], x[..., 1], x[..., 2]
-        phi = np.broadcast_to(phi, beta.shape)
-    else:
-        beta = np.asarray(sideslip_rad, dtype=float)
-        # roll and yaw rows give δa, δr; the side-force row then gives sin φ
-        rhs = np.stack(np.broadcast_arrays(-cl_t - a.cl_beta_per_rad * beta,
-                                           -cn_t - a.cn_beta_per_rad * beta), axis=-1)
-        x = rhs @ _inverse(a, "zero_sideslip").T
-        da, dr = x[..., 0], x[..., 1]
-        side = a.cy_beta_per_rad * beta + a.cy_delta_a_per_rad * da + a.cy_delta_r_per_rad * dr
-        phi = np.arcsin(np.clip(-side / np.maximum(w, 1e-9), -1.0, 1.0))
-        beta = np.broadcast_to(beta, da.shape)
-    side_force = a.cy_beta_per_rad * beta + a.cy_delta_a_per_rad * da + a.cy_delta_r_per_rad * dr
-    return LateralTrim(beta, da, dr, phi, side_force)
+    affine = lateral_trim_affine(a, weight_over_qs, bank_rad=bank_rad, sideslip_rad=sideslip_rad,
+                                 roll_moment_coefficient=roll_moment_coefficient)
+    trim = affine.at(yaw_moment_coefficient)
+    shape = np.broadcast(trim.sideslip_rad, trim.aileron_rad, trim.rudder_rad,
+                         trim.side_force_coefficient).shape
+    return LateralTrim(*(np.broadcast_to(x, shape) for x in (
+        trim.sideslip_rad, trim.aileron_rad, trim.rudder_rad, trim.bank_rad,
+        trim.side_force_coefficient)))

@@ -5,14 +5,17 @@ each side. Which side to prefer is a decision, made in ``oei_advisor.advisor.tur
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
+import functools
+from dataclasses import dataclass, fields
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from oei_advisor.aircraft.loader import Aerodynamics as AeroData
 from oei_advisor.perf.atmosphere import G0_MPS2, isa
-from oei_advisor.perf.envelope import vmca_lateral_tas_mps
-from oei_advisor.perf.model import EngineOut, PerformanceModel
+from oei_advisor.perf.envelope import vmca_from_excess
+from oei_advisor.perf.model import EngineOut, LevelFlight, PerformanceModel
+from oei_advisor.perf.solution import ConditionSolution, FlightCondition, solve
 from oei_advisor.perf.trim import thrust_yawing_moment_nm
 
 MAX_BANK_SEARCH_RAD = np.radians(60.0)
@@ -100,10 +103,16 @@ def coordinated_turn_controls(model: PerformanceModel, mach: float, altitude_m: 
     the turn's rate terms (q̂ = Rgx sinφ tanφ, r̂ = Rgy sinφ; θ ≈ 0 so p̂ ≈ 0). At φ = 0 this is
     Eq. 52, the straight-flight trim with zero bank. The rate derivatives are estimates (see the
     aircraft YAML)."""
+    lf = model.level_flight(mach, altitude_m, mass_kg, engine_out, atm=isa(altitude_m))
+    return turn_controls(model, lf, engine_out, bank_rad)
+
+
+def turn_controls(model: PerformanceModel, lf: LevelFlight, engine_out: EngineOut,
+                  bank_rad: ArrayLike) -> TurnControls:
+    """Eq. 51 at the speed of ``lf`` (straight level flight there, scalars), for each bank."""
     a = model.aircraft.aero
-    atm = isa(altitude_m)
     phi = np.atleast_1d(np.asarray(bank_rad, dtype=float))
-    lf = model.level_flight(mach, altitude_m, mass_kg, engine_out, atm=atm)
+    mach = float(lf.mach)
     q = float(lf.dynamic_pressure_pa)
     v = float(lf.tas_mps)
     s, b = model.wing_area_m2, model.span_m
@@ -113,33 +122,39 @@ def coordinated_turn_controls(model: PerformanceModel, mach: float, altitude_m: 
     cl_turn = cw * n
     r_gx = G0_MPS2 * c_bar / (2 * v**2)
     r_gy = G0_MPS2 * b / (2 * v**2)
-    q_hat = r_gx * np.sin(phi) * np.tan(phi)
-    r_hat = r_gy * np.sin(phi)
+    sin_phi = np.sin(phi)
+    q_hat = r_gx * sin_phi * np.tan(phi)
+    r_hat = r_gy * sin_phi
     # live-engine thrust = turn drag (the 1 g drag plus the extra induced drag of n > 1)
     drag = float(lf.drag_n) + a.k_induced_clean * q * s * (cl_turn**2 - cw**2)
-    wm = q * s * model.aero.windmilling_drag_coefficient(mach) if engine_out is not \
+    wm = q * s * float(model.aero.windmilling_drag_coefficient(mach)) if engine_out is not \
         EngineOut.NONE else 0.0
     live = drag / max(lf.operative_engines, 1)
     yaw = thrust_yawing_moment_nm(live, wm, model.engine_arm_m, engine_out.dead_side_sign)
     cn_t = yaw / (q * s * b)
     clr = a.cl_r_per_rad_at_cl0 + a.cl_r_per_rad_per_cl * cl_turn
-    matrix = np.array([
+    rhs = np.stack([
+        cl_turn - a.cl0 - a.cl_q_per_rad * q_hat,
+        -a.cy_r_per_rad * r_hat,
+        -clr * r_hat,
+        -a.cm0 - a.cm_q_per_rad * q_hat,
+        -cn_t - a.cn_r_per_rad * r_hat,
+    ], axis=-1)
+    x = rhs @ _turn_inverse(a).T
+    return TurnControls(phi, x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4],
+                        np.broadcast_to(yaw, phi.shape))
+
+
+@functools.lru_cache(maxsize=8)
+def _turn_inverse(a: AeroData) -> np.ndarray:
+    """Inverse of the Eq. 51 matrix (constant: the aircraft's derivatives)."""
+    return np.linalg.inv(np.array([
         [a.cl_alpha_per_rad, 0.0, 0.0, a.cl_delta_e_per_rad, 0.0],
         [0.0, a.cy_beta_per_rad, a.cy_delta_a_per_rad, 0.0, a.cy_delta_r_per_rad],
         [0.0, a.cl_beta_per_rad, a.cl_delta_a_per_rad, 0.0, a.cl_delta_r_per_rad],
         [a.cm_alpha_per_rad, 0.0, 0.0, a.cm_delta_e_per_rad, 0.0],
         [0.0, a.cn_beta_per_rad, a.cn_delta_a_per_rad, 0.0, a.cn_delta_r_per_rad],
-    ])
-    rhs = np.stack([
-        cl_turn - a.cl0 - a.cl_q_per_rad * q_hat,
-        -a.cy_r_per_rad * r_hat + 0.0 * phi,
-        -clr * r_hat,
-        -a.cm0 - a.cm_q_per_rad * q_hat,
-        -cn_t - a.cn_r_per_rad * r_hat,
-    ], axis=-1)
-    x = np.linalg.solve(matrix, rhs[..., None])[..., 0]
-    return TurnControls(phi, x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4],
-                        np.broadcast_to(yaw, phi.shape))
+    ]))
 
 
 @dataclass(frozen=True)
@@ -167,44 +182,63 @@ class TurnMargins:
     right: SideMargins
 
 
-def _banked_yaw_to_balance(model: PerformanceModel, mach: float, altitude_m: float,
-                           mass_kg: float, engine_out: EngineOut, bank_rad: float) -> float:
-    """§6.5.1-6.5.2: the yawing moment the rudder must supply in banked straight flight
-    (bank held, sideslip free, Eq. 20), = -Cnδr δr q S b."""
-    lf = model.level_flight(mach, altitude_m, mass_kg, engine_out, bank_rad=bank_rad)
-    qsb = float(lf.dynamic_pressure_pa) * model.wing_area_m2 * model.span_m
-    return float(-model.aircraft.aero.cn_delta_r_per_rad * lf.rudder_rad * qsb)
+BANK_SWEEP_POINTS = 61
 
 
-def _side(model: PerformanceModel, mach: float, altitude_m: float, mass_kg: float,
-          engine_out: EngineOut, side: TurnSide, bank_mag: float) -> SideMargins:
+def _side(sol: ConditionSolution, ctrl: TurnControls, side: TurnSide, bank_mag: float,
+          banked_rudder_rad: float, qsb: float) -> SideMargins:
+    """One side's margins from its share of the batched turn controls: the set bank first,
+    then the bank sweep."""
+    model, c = sol.model, sol.condition
     lim = model.aircraft.limits
-    sign = -1.0 if side is TurnSide.LEFT else 1.0
-    bank = sign * bank_mag
-    ctrl = coordinated_turn_controls(model, mach, altitude_m, mass_kg, engine_out, bank)
-    grid = sign * np.linspace(0.0, MAX_BANK_SEARCH_RAD, 61)
-    sweep = coordinated_turn_controls(model, mach, altitude_m, mass_kg, engine_out, grid)
-    ok = (np.abs(sweep.rudder_rad) <= lim.rudder_rad) & \
-        (np.abs(sweep.aileron_rad) <= lim.aileron_rad) & \
-        (np.abs(sweep.elevator_rad) <= lim.elevator_rad)
-    max_bank = float(np.abs(grid[ok]).max()) if ok[0] else 0.0
-    if engine_out is EngineOut.NONE:
+    bank = (-1.0 if side is TurnSide.LEFT else 1.0) * bank_mag
+    sweep = slice(1, None)
+    ok = (np.abs(ctrl.rudder_rad[sweep]) <= lim.rudder_rad) & \
+        (np.abs(ctrl.aileron_rad[sweep]) <= lim.aileron_rad) & \
+        (np.abs(ctrl.elevator_rad[sweep]) <= lim.elevator_rad)
+    max_bank = float(np.abs(ctrl.bank_rad[sweep][ok]).max()) if ok[0] else 0.0
+    if c.engine_out is EngineOut.NONE:
         vmca = float("nan")
         yaw = 0.0
     else:
-        vmca = vmca_lateral_tas_mps(model, altitude_m, mass_kg, engine_out, bank_rad=bank)
-        yaw = _banked_yaw_to_balance(model, mach, altitude_m, mass_kg, engine_out, bank)
+        row = 1 if side is TurnSide.LEFT else 2
+        vmca = vmca_from_excess(sol.control_mach, sol.control_excess[row],
+                                sol.speed_of_sound_mps)
+        # §6.5.1-6.5.2: the yawing moment the rudder must supply in banked straight flight
+        # (bank held, sideslip free, Eq. 20), = -Cnδr δr q S b
+        yaw = float(-model.aircraft.aero.cn_delta_r_per_rad * banked_rudder_rad * qsb)
     rudder = float(ctrl.rudder_rad[0])
     return SideMargins(side, bank, yaw, rudder, float(ctrl.aileron_rad[0]), vmca, max_bank,
                        lim.rudder_rad - abs(rudder))
 
 
+def _bank_sweep(bank_mag: float) -> np.ndarray:
+    """[left: set bank, sweep 0..60°; right: the same], one batch for Eq. 51."""
+    sweep = np.linspace(0.0, MAX_BANK_SEARCH_RAD, BANK_SWEEP_POINTS)
+    one = np.concatenate([[bank_mag], sweep])
+    return np.concatenate([-one, one])
+
+
+def turn_margins_of(sol: ConditionSolution, mach: float) -> TurnMargins:
+    """Both sides' margins at the condition's turn bank and ``mach`` (§6.5): the yawing moment
+    to balance, the coordinated-turn controls (Eq. 51, both sides in one batch), Vmca at that
+    bank and the largest bank allowed, read off the solution."""
+    c = sol.condition
+    bank_mag = abs(c.turn_bank_rad)
+    lf = sol.level_at(mach)
+    banked = (0.0, 0.0) if c.engine_out is EngineOut.NONE else sol.banked_at(mach)
+    ctrl = turn_controls(sol.model, lf, c.engine_out, _bank_sweep(bank_mag))
+    n = BANK_SWEEP_POINTS + 1
+    halves = [TurnControls(*(np.asarray(getattr(ctrl, f.name))[k * n:(k + 1) * n]
+                             for f in fields(TurnControls))) for k in (0, 1)]
+    qsb = float(lf.dynamic_pressure_pa) * sol.model.wing_area_m2 * sol.model.span_m
+    left = _side(sol, halves[0], TurnSide.LEFT, bank_mag, banked[0], qsb)
+    right = _side(sol, halves[1], TurnSide.RIGHT, bank_mag, banked[1], qsb)
+    return TurnMargins(c.engine_out, mach * sol.speed_of_sound_mps, bank_mag, left, right)
+
+
 def turn_margins(model: PerformanceModel, mach: float, altitude_m: float, mass_kg: float,
                  engine_out: EngineOut, bank_rad: float = np.radians(20.0)) -> TurnMargins:
-    """Both sides' margins at ``bank_rad`` (§6.5): the yawing moment to balance, the
-    coordinated-turn controls (Eq. 51), Vmca at that bank and the largest bank allowed."""
-    bank_mag = abs(bank_rad)
-    left = _side(model, mach, altitude_m, mass_kg, engine_out, TurnSide.LEFT, bank_mag)
-    right = _side(model, mach, altitude_m, mass_kg, engine_out, TurnSide.RIGHT, bank_mag)
-    v = mach * float(isa(altitude_m).speed_of_sound_mps)
-    return TurnMargins(engine_out, v, bank_mag, left, right)
+    """Both sides' margins at ``bank_rad`` (solve, then :func:`turn_margins_of`)."""
+    return turn_margins_of(solve(model, FlightCondition(altitude_m, mass_kg, engine_out,
+                                                        turn_bank_rad=abs(bank_rad))), mach)
