@@ -27,7 +27,7 @@ from functools import cached_property
 
 import numpy as np
 
-from oei_advisor.perf.atmosphere import G0_MPS2, Atmosphere, isa
+from oei_advisor.perf.atmosphere import G0_MPS2, TROPOPAUSE_M, Atmosphere, isa
 from oei_advisor.perf.model import EngineOut, Forces, LevelFlight, PerformanceModel
 from oei_advisor.perf.trim import longitudinal_trim
 
@@ -38,8 +38,8 @@ MACH_STEP = 0.005                   # the cruise grid: quadratic interpolation o
 VMCA_MACH = (0.05, 0.90)            # the control-demand grid (same step: linear root within
                                     # 0.05 % of Vmca); the cruise grid is a slice of it
 CEILING_SEARCH_M = (0.0, 13_000.0)
-CEILING_LEVEL_STEP_M = 1000.0     # the margin is smooth in altitude: a parabola through
-                                   # three levels finds the crossing within a few metres
+CEILING_LEVEL_STEP_M = 250.0      # a parabola through three levels finds the crossing within
+                                   # 1 m of a 0.1 m brute force (1,000 m levels: up to 20 m off)
 CEILING_MACH_POINTS = 24
 
 
@@ -288,7 +288,11 @@ def crossing_altitude(h: np.ndarray, margin: np.ndarray) -> float:
     if not below.any():
         return float(h[-1])
     k = int(np.argmax(below))
+    # the three levels of the parabola: around the crossing, never straddling the tropopause
+    # (the lapse rate, and so the margin's slope, changes there)
     j = min(max(k, 1), h.size - 2)
+    if h[j - 1] < TROPOPAUSE_M < h[j + 1]:
+        j = j - 1 if h[k] <= TROPOPAUSE_M and j - 1 >= 1 else min(j + 1, h.size - 2)
     step = h[1] - h[0]
     y0, y1, y2 = margin[j - 1], margin[j], margin[j + 1]
     qa, qb, qc = 0.5 * (y0 - 2 * y1 + y2), 0.5 * (y2 - y0), y1
@@ -297,7 +301,8 @@ def crossing_altitude(h: np.ndarray, margin: np.ndarray) -> float:
         disc = qb * qb - 4 * qa * qc
         if disc >= 0:
             roots = [(-qb + sgn * math.sqrt(disc)) / (2 * qa) for sgn in (1, -1)]
-            cands = [h[j] + r * step for r in roots if h[k - 1] - 1e-9 <= h[j] + r * step <= h[k]]
+            cands = [h[j] + r * step for r in roots
+                     if h[k - 1] - 1e-9 <= h[j] + r * step <= h[k] + 1e-9]
             if cands:
                 return float(min(cands, key=lambda x: abs(x - lin)))
     return lin
@@ -312,7 +317,7 @@ class AltitudeCapability:
     """Ceiling and the speed of the best excess thrust there, against mass, for one engine
     state, bank policy, residual climb and ISA deviation: what the altitude grid gives at each
     mass, read by quadratic interpolation (both are smooth in mass: the read differs from a
-    direct solve by < 1 m and < 1e-4 Mach, test_core_solution)."""
+    direct solve of the condition by < 5 m and < 0.004 Mach: test_core_solution)."""
 
     mass_kg: np.ndarray
     ceiling_m: np.ndarray
@@ -321,7 +326,12 @@ class AltitudeCapability:
     def at(self, mass_kg: float) -> tuple[float, float]:
         i, w = quadratic_weights(self.mass_kg, mass_kg)
         take = slice(i - 1, i + 2)
-        return float(self.ceiling_m[take] @ w), float(self.best_excess_mach[take] @ w)
+        ceilings = self.ceiling_m[take]
+        if ceilings.min() < TROPOPAUSE_M < ceilings.max():
+            # the ceiling's slope in mass changes at the tropopause: linear there
+            return (float(np.interp(mass_kg, self.mass_kg, self.ceiling_m)),
+                    float(np.interp(mass_kg, self.mass_kg, self.best_excess_mach)))
+        return float(ceilings @ w), float(self.best_excess_mach[take] @ w)
 
 
 def altitude_capability(model: PerformanceModel, engine_out: EngineOut, policy_bank: float,
