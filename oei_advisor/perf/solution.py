@@ -34,7 +34,7 @@ from oei_advisor.perf.trim import longitudinal_trim
 DEFAULT_TURN_BANK_RAD = math.radians(20.0)
 MACH_FLOOR = 0.10                   # lowest Mach the sweeps consider
 MACH_STEP = 0.005                   # the cruise grid: quadratic interpolation on it is exact to
-                                    # < 1e-5 of the trim and fuel flow (smooth in Mach)
+                                    # < 1e-4 of the trim and fuel flow (smooth in Mach)
 VMCA_MACH = (0.05, 0.90)            # the control-demand grid (same step: linear root within
                                     # 0.05 % of Vmca); the cruise grid is a slice of it
 CEILING_SEARCH_M = (0.0, 13_000.0)
