@@ -14,7 +14,9 @@ from __future__ import annotations
 import enum
 import math
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from typing import TypeVar
 
 from oei_advisor.advisor.engine_out import (
     EngineAssessment,
@@ -34,12 +36,15 @@ from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput
 from oei_advisor.advisor.perf_factor import FuelSample, PerfFactorEstimator
 from oei_advisor.advisor.turn_advice import TurnRecommendation, recommend_turn
 from oei_advisor.aircraft.loader import Aircraft, load_aircraft, usable_fuel_kg
-from oei_advisor.perf.atmosphere import cas_from_mach, isa
+from oei_advisor.perf.atmosphere import G0_MPS2, cas_from_mach, isa
 from oei_advisor.perf.cruise import Objective, Optimum, Schedule
 from oei_advisor.perf.envelope import best_glide_tas_mps, stall_tas_mps
 from oei_advisor.perf.model import EngineOut, PerformanceModel
-from oei_advisor.perf.point import PointAnalysis, TrimState, analyse_point, trim_state
+from oei_advisor.perf.point import PointAnalysis, TrimState, analyse_point, trim_of, trim_state
+from oei_advisor.perf.solution import ConditionSolution, FlightCondition, lateral_policy, solve
 from oei_advisor.perf.turning import TurnSide
+
+T = TypeVar("T")
 
 
 class Validity(enum.IntEnum):
@@ -163,6 +168,9 @@ class Advisor:
         self._engines = _InputSlot()
         self._assessment: EngineAssessment | None = None
         self._engine_memory: dict[int, EngineMemory] = {}
+        self._solutions: OrderedDict[tuple, ConditionSolution] = OrderedDict()
+        self._checked: dict[int, tuple[object, list[str]]] = {}
+        self._diagnostics_memo: tuple[tuple, tuple[DiagnosticEntry, ...]] | None = None
         self._cache: OrderedDict[tuple, tuple[PointAnalysis, PointAnalysis | None]] = \
             OrderedDict()
         self.perf = PerfFactorEstimator(self.config.perf_factor_mode,
@@ -209,7 +217,7 @@ class Advisor:
         assessment = assess_engines(state, self.aircraft.propulsion.engine_count,
                                     self._engine_memory)
         self._assessment = assessment
-        checks_ok = not check_engine_state(state, self.aircraft)
+        checks_ok = not self._sample_checks(state)
         if stamp_ok and checks_ok:
             self._engine_memory = remember(state, self._engine_memory)
         changed = assessment.engine_out != self.last_engine_out
@@ -217,6 +225,20 @@ class Advisor:
         if stamp_ok and checks_ok:
             self._update_perf_factor(state, assessment)
         return changed
+
+    def _sample_checks(self, sample: AirDataInput | EngineStateInput) -> list[str]:
+        """The value rules (A1-A3, E1-E4) of one sample: a sample is immutable, so its verdict
+        is found once and kept with the latest samples."""
+        key = id(sample)
+        hit = self._checked.get(key)
+        if hit is not None and hit[0] is sample:
+            return hit[1]
+        verdict = check_air_data(sample) if isinstance(sample, AirDataInput) else \
+            check_engine_state(sample, self.aircraft)
+        if len(self._checked) > 8:
+            self._checked.clear()
+        self._checked[key] = (sample, verdict)
+        return verdict
 
     def _update_perf_factor(self, state: EngineStateInput, assessment: EngineAssessment) -> None:
         """Feed the perf factor, from inputs that pass every rule only."""
@@ -226,7 +248,7 @@ class Advisor:
             return
         if abs(state.stamp_s - air.stamp_s) > self.config.staleness_timeout_s:
             return
-        if not self.perf.wants(air.stamp_s) or check_air_data(air):
+        if not self.perf.wants(air.stamp_s) or self._sample_checks(air):
             return
         atm = isa(air.pressure_altitude_m)
         tas = air.mach * float(atm.speed_of_sound_mps)
@@ -248,16 +270,17 @@ class Advisor:
         clock cannot be trusted (why, in words): INVALID. ``perf_factor_override``: use this
         factor instead of the estimator's (offline replay of what a node used)."""
         try:
-            result = self._compute(now_s, clock_problem, perf_factor_override)
+            return self._compute(now_s, clock_problem, perf_factor_override)
         except Exception as exc:      # the safety boundary: a failure must be loud
             stamp = now_s if math.isfinite(now_s) else 0.0
             reason = f"advisor core failed: {type(exc).__name__}: {exc}"
-            result = self._invalid(now_s, stamp, reason, (), (), None)
+            return self._invalid(now_s, stamp, reason, (), (), None)
+
+    def _input_stamps(self) -> tuple[float, float]:
+        """The stamps of the two inputs an advisory is computed from (NaN: none)."""
         nan = float("nan")
-        return replace(result,
-                       air_data_stamp_s=self._air.latest.stamp_s if self._air.latest else nan,
-                       engine_state_stamp_s=self._engines.latest.stamp_s
-                       if self._engines.latest else nan)
+        return (self._air.latest.stamp_s if self._air.latest else nan,
+                self._engines.latest.stamp_s if self._engines.latest else nan)
 
     def _stamp(self, now_s: float) -> float:
         samples = (self._air.latest, self._engines.latest)
@@ -283,14 +306,17 @@ class Advisor:
                 if age:
                     problems.append(age)
         if isinstance(air, AirDataInput):
-            problems += check_air_data(air)
+            problems += self._sample_checks(air)
         if isinstance(eng, EngineStateInput):
-            problems += check_engine_state(eng, self.aircraft)
+            problems += self._sample_checks(eng)
             if self._assessment is not None:
                 problems += list(self._assessment.problems)
         if not problems and isinstance(air, AirDataInput) and isinstance(eng, EngineStateInput):
-            tas = air.mach * float(isa(air.pressure_altitude_m).speed_of_sound_mps)
-            stall = float(stall_tas_mps(self.model, air.pressure_altitude_m, eng.gross_mass_kg))
+            atm = isa(float(air.pressure_altitude_m))
+            tas = air.mach * atm.speed_of_sound_mps
+            stall = math.sqrt(2.0 * eng.gross_mass_kg * G0_MPS2 / (
+                atm.density_kgpm3 * self.model.wing_area_m2 *
+                self.aircraft.aero.cl_max_clean))                            # Eq. 14
             problems += check_airspeed(tas, stall)
         return problems
 
@@ -320,6 +346,17 @@ class Advisor:
 
     def _input_diagnostics(self, problems: list[str], assessment: EngineAssessment | None,
                            pf: float) -> tuple[DiagnosticEntry, ...]:
+        key = (tuple(problems), assessment, pf, self.perf.mode, self.perf.samples,
+               self.perf.rejected)
+        memo = self._diagnostics_memo
+        if memo is not None and memo[0] == key:
+            return memo[1]
+        entries = self._make_input_diagnostics(problems, assessment, pf)
+        self._diagnostics_memo = (key, entries)
+        return entries
+
+    def _make_input_diagnostics(self, problems: list[str], assessment: EngineAssessment | None,
+                                pf: float) -> tuple[DiagnosticEntry, ...]:
         inputs = DiagnosticEntry("oei_advisor: inputs", 2 if problems else 0,
                                  "; ".join(problems) if problems else "inputs valid")
         if assessment is None:
@@ -350,51 +387,94 @@ class Advisor:
         return Advisories(
             now_s, SpeedAdvice(stamp, status, self.config.objective, self.config.schedule,
                                tuple(operative), pf),
-            TrimAdvice(stamp, status), TurnAdvice(stamp, status), diagnostics, engine_out)
+            TrimAdvice(stamp, status), TurnAdvice(stamp, status), diagnostics, engine_out,
+            *self._input_stamps())
 
     def _usable_fuel(self, eng: EngineStateInput) -> float:
         return usable_fuel_kg(self.aircraft.mass, eng.fuel_mass_kg, self.reserve_fraction)
 
+    def _policy_bank(self) -> float | None:
+        """The trim's lateral policy as a FlightCondition field (see AdvisorConfig)."""
+        return self.config.bank_toward_live_engine_rad
+
+    def _solution(self, air: AirDataInput, eng: EngineStateInput, engine_out: EngineOut,
+                  usable: float) -> ConditionSolution:
+        """The flight condition's solution, solved once and kept while the condition holds.
+        Quantised so that reusing it changes no prediction by more than ~0.05 % (5 m, 5 kg).
+        The perf factor is not in the key: it scales every fuel flow alike, so the optima do
+        not move; _advise applies it to the cached (factor 1) figures."""
+        cfg = self.config
+        key = (engine_out, round(air.pressure_altitude_m / 5.0), round(eng.gross_mass_kg / 5.0),
+               round(usable / 5.0), round(cfg.turn_bank_rad, 4), cfg.bank_toward_live_engine_rad)
+        hit = self._solutions.get(key)
+        if hit is not None:
+            self._solutions.move_to_end(key)
+            return hit
+        sol = solve(self.model, FlightCondition(
+            air.pressure_altitude_m, eng.gross_mass_kg, engine_out, usable,
+            self._policy_bank(), cfg.turn_bank_rad))
+        self._solutions[key] = sol
+        if len(self._solutions) > self.cache_size:
+            self._solutions.popitem(last=False)
+        return sol
+
     def _analysis(self, air: AirDataInput, eng: EngineStateInput,
                   engine_out: EngineOut) -> tuple[PointAnalysis, PointAnalysis | None]:
-        """Cached point analysis (and, with all engines running, the one-engine-out one)."""
+        """The point analysis (and, with all engines running, the one-engine-out one), read off
+        the condition's solution; kept per condition and Mach bucket (the turn margins are at
+        the present speed)."""
         usable = self._usable_fuel(eng)
-        # quantised so that a cache hit changes no prediction by more than ~0.05 %
-        # The perf factor is not in the key: it scales every fuel flow alike, so the optima
-        # do not move; _advise applies it to the cached (factor 1) figures.
-        # The turn margins are evaluated at the present speed, hence the Mach in the key.
-        key = (engine_out, round(air.pressure_altitude_m / 5.0), round(eng.gross_mass_kg / 5.0),
-               round(usable / 5.0), round(air.mach / 0.005), self.config.schedule,
-               round(self.config.turn_bank_rad, 4))
+        sol = self._solution(air, eng, engine_out, usable)
+        key = (id(sol), round(air.mach / 0.005), self.config.schedule)
         hit = self._cache.get(key)
-        if hit is not None:
+        if hit is not None and hit[0].solution is sol:
             self._cache.move_to_end(key)
             return hit
-        kwargs = dict(usable_fuel_kg=usable, turn_bank_rad=self.config.turn_bank_rad,
-                      schedule=self.config.schedule, perf_factor=1.0)
-        alt, mass = air.pressure_altitude_m, eng.gross_mass_kg
-        point = analyse_point(self.model, alt, mass, engine_out, mach=air.mach, **kwargs)
+        point = analyse_point(self.model, sol.condition.altitude_m, sol.condition.mass_kg,
+                              engine_out, mach=air.mach, schedule=self.config.schedule,
+                              solution=sol)
         shutdown = None
         if engine_out is EngineOut.NONE:
-            shutdown = analyse_point(self.model, alt, mass, EngineOut.RIGHT, mach=air.mach,
-                                     **kwargs)
+            oei = self._solution(air, eng, EngineOut.RIGHT, usable)
+            shutdown = analyse_point(self.model, oei.condition.altitude_m,
+                                     oei.condition.mass_kg, EngineOut.RIGHT, mach=air.mach,
+                                     schedule=self.config.schedule, solution=oei)
         self._cache[key] = (point, shutdown)
         if len(self._cache) > self.cache_size:
             self._cache.popitem(last=False)
         return point, shutdown
 
-    def _trim_at(self, mach: float, altitude_m: float, eng: EngineStateInput,
-                 engine_out: EngineOut) -> TrimState | None:
+    @staticmethod
+    def _per_point(point: PointAnalysis, key: object, make: Callable[[], T]) -> T:
+        """A figure that depends on the point analysis only, made once per analysis."""
+        memo = point.__dict__.setdefault("_advisor_memo", {})
+        if key not in memo:
+            memo[key] = make()
+        return memo[key]
+
+    def _trim_at(self, mach: float, altitude_m: float, point: PointAnalysis
+                 ) -> TrimState | None:
+        """The trim at ``mach``: read off the condition's solution at its altitude; at another
+        altitude (the level-off altitude of a drift-down) solved there, once per analysis."""
         if not math.isfinite(mach):
             return None
-        bank = self.config.bank_toward_live_engine_rad
-        if bank is None:
-            bank = self.aircraft.limits.bank_toward_live_engine_rad if \
-                self.model.variant.lateral_trim_mode == "bank" else 0.0
-        kw: dict = {"zero_sideslip": True} if bank <= 0 or engine_out is EngineOut.NONE else \
-            {"bank_rad": engine_out.live_side_sign * bank}
-        lf = self.model.level_flight(mach, altitude_m, eng.gross_mass_kg, engine_out, **kw)
-        return trim_state(self.model, lf)
+        sol = point.solution
+        assert sol is not None
+        if altitude_m == sol.condition.altitude_m:
+            memo = sol.__dict__.setdefault("_trim_by_mach", OrderedDict())
+            trim = memo.get(mach)
+            if trim is None:
+                trim = memo[mach] = trim_of(sol, mach)
+                if len(memo) > 16:
+                    memo.popitem(last=False)
+            return trim
+        memo = sol.__dict__.setdefault("_trim_elsewhere", {})
+        key = (mach, altitude_m)
+        if key not in memo:
+            memo[key] = trim_state(self.model, self.model.level_flight(
+                mach, altitude_m, sol.condition.mass_kg, sol.condition.engine_out,
+                **lateral_policy(self.model, sol.condition)))
+        return memo[key]
 
     def _target(self, point: PointAnalysis, assessment: EngineAssessment, notes: list[str]
                 ) -> tuple[float, float, Validity]:
@@ -447,8 +527,8 @@ class Advisor:
         status = Status(validity, "; ".join(notes))
         speed = self._speed_advice(stamp, status, point, shutdown, assessment, target_mach,
                                    target_alt, pf)
-        trim = self._trim_advice(stamp, air, eng, engine_out, target_mach, target_alt)
-        rec = recommend_turn(point.turn_margins)
+        trim = self._trim_advice(stamp, air, point, target_mach, target_alt)
+        rec = self._per_point(point, "turn", lambda: recommend_turn(point.turn_margins))
         turn_status = Status(Validity.VALID, rec.reason) if rec.preferred is not TurnSide.NONE \
             else Status(Validity.DEGRADED, rec.reason)
         turn = TurnAdvice(stamp, turn_status, rec)
@@ -456,7 +536,8 @@ class Advisor:
                                  status.reason or "advisories valid",
                                  (("target_mach", f"{target_mach:.4f}"),
                                   ("ceiling_m", f"{point.ceiling_m:.0f}")))
-        return Advisories(now_s, speed, trim, turn, (*diagnostics, result), engine_out)
+        return Advisories(now_s, speed, trim, turn, (*diagnostics, result), engine_out,
+                          *self._input_stamps())
 
     def _speed_advice(self, stamp: float, status: Status, point: PointAnalysis,
                       shutdown: PointAnalysis | None, assessment: EngineAssessment,
@@ -464,16 +545,27 @@ class Advisor:
         cfg = self.config
         env = point.envelope
         a = env.speed_of_sound_mps
-        target_atm = isa(target_alt)
-        a_target = float(target_atm.speed_of_sound_mps)
 
-        def advice(o: Optimum) -> Optimum:
+        def target_speeds() -> tuple[float, float]:
+            target_atm = isa(float(target_alt))
+            tas = target_mach * float(target_atm.speed_of_sound_mps)
+            cas = float(cas_from_mach(target_mach, target_atm.pressure_pa)) \
+                if math.isfinite(target_mach) else float("nan")
+            return tas, cas
+
+        target_tas, target_cas = self._per_point(point, ("target", target_mach, target_alt),
+                                                 target_speeds)
+
+        def scaled(o: Optimum) -> Optimum:
             """The cached factor-1 optimum with the perf factor applied."""
             if not o.feasible:
                 return _no_optimum(o.objective)
             return replace(o, range_m=o.range_m / pf, endurance_s=o.endurance_s / pf,
                            specific_range_mpkg=o.specific_range_mpkg / pf,
                            fuel_flow_kgps=o.fuel_flow_kgps * pf)
+
+        def advice(o: Optimum) -> Optimum:
+            return self._per_point(point, ("optimum", o.objective, pf), lambda: scaled(o))
 
         gain, oei_end, oei_hold = float("nan"), float("nan"), False
         if shutdown is not None:
@@ -483,9 +575,7 @@ class Advisor:
                 gain = shutdown.best_endurance.endurance_s / point.best_endurance.endurance_s - 1.0
         return SpeedAdvice(
             stamp, status, cfg.objective, cfg.schedule, assessment.operative, pf,
-            target_mach=target_mach, target_tas_mps=target_mach * a_target,
-            target_cas_mps=float(cas_from_mach(target_mach, target_atm.pressure_pa))
-            if math.isfinite(target_mach) else float("nan"),
+            target_mach=target_mach, target_tas_mps=target_tas, target_cas_mps=target_cas,
             best_range=advice(point.best_range), best_endurance=advice(point.best_endurance),
             stall_tas_mps=env.stall_mach * a, vmca_tas_mps=env.vmca_mach * a,
             min_level_tas_mps=env.min_level_mach * a, max_level_tas_mps=env.max_speed_mach * a,
@@ -497,12 +587,13 @@ class Advisor:
             shutdown_altitude_holdable=oei_hold,
         )
 
-    def _trim_advice(self, stamp: float, air: AirDataInput, eng: EngineStateInput,
-                     engine_out: EngineOut, target_mach: float, target_alt: float) -> TrimAdvice:
+    def _trim_advice(self, stamp: float, air: AirDataInput, point: PointAnalysis,
+                     target_mach: float, target_alt: float) -> TrimAdvice:
         """Trim now, and at the advised speed where it is to be flown (the level-off altitude
         in a drift-down)."""
-        present = self._trim_at(air.mach, air.pressure_altitude_m, eng, engine_out)
-        advised = self._trim_at(target_mach, target_alt, eng, engine_out)
+        present = self._trim_at(air.mach, point.altitude_m, point)
+        advised = self._per_point(point, ("advised_trim", target_mach, target_alt),
+                                  lambda: self._trim_at(target_mach, target_alt, point))
         limits = [t.limiting_surface for t in (present, advised) if t and t.limiting_surface]
         status = Status(Validity.VALID, "") if not limits else Status(
             Validity.DEGRADED, "beyond a hard limit in the trim: " +

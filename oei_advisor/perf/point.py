@@ -4,6 +4,7 @@ both optima, trim and the turn margins. One call = one solve of the condition
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -52,23 +53,37 @@ class TrimState:
         return self.limiting_surface == ""
 
 
+TRIM_FIELDS = ("mach", "tas_mps", "rudder_rad", "aileron_rad", "elevator_rad", "bank_rad",
+               "angle_of_attack_rad", "sideslip_rad", "drag_clean_n", "drag_n", "fuel_flow_kgps",
+               "cl")
+
+
 def trim_state(model: PerformanceModel, lf: LevelFlight) -> TrimState:
     """Trim at one speed with its hard-limit check: every control within its deflection
     limit, the angle of attack within its limit and the lift coefficient at most CLmax (Eq. 14:
     a CL above CLmax is below the stall speed, whatever the angle of attack says)."""
+    return trim_from_values(model, *(float(getattr(lf, k)) for k in TRIM_FIELDS))
+
+
+def trim_from_values(model: PerformanceModel, mach: float, tas: float, rudder: float,
+                     aileron: float, elevator: float, bank: float, alpha: float, beta: float,
+                     drag_clean: float, drag: float, fuel_flow: float, cl: float) -> TrimState:
+    """:func:`trim_state` from the :data:`TRIM_FIELDS` values (floats)."""
     lim = model.aircraft.limits
-    checks = (("rudder", float(lf.rudder_rad), lim.rudder_rad),
-              ("aileron", float(lf.aileron_rad), lim.aileron_rad),
-              ("elevator", float(lf.elevator_rad), lim.elevator_rad),
-              ("angle_of_attack", float(lf.angle_of_attack_rad), lim.angle_of_attack_rad),
-              ("lift_coefficient", float(lf.cl), model.aircraft.aero.cl_max_clean))
-    worst = max(checks, key=lambda c: abs(c[1]) / c[2] if np.isfinite(c[1]) else np.inf)
-    limiting = worst[0] if not abs(worst[1]) <= worst[2] else ""
-    return TrimState(float(lf.mach), float(lf.tas_mps), float(lf.rudder_rad),
-                     float(lf.aileron_rad), float(lf.elevator_rad), float(lf.bank_rad),
-                     float(lf.angle_of_attack_rad), float(lf.sideslip_rad),
-                     float(lf.trim_drag_fraction), float(lf.drag_n), float(lf.fuel_flow_kgps),
-                     limiting, float(lf.cl))
+    worst, worst_name = -1.0, ""
+    for name, value, limit in (("rudder", rudder, lim.rudder_rad),
+                               ("aileron", aileron, lim.aileron_rad),
+                               ("elevator", elevator, lim.elevator_rad),
+                               ("angle_of_attack", alpha, lim.angle_of_attack_rad),
+                               ("lift_coefficient", cl, model.aircraft.aero.cl_max_clean)):
+        ratio = abs(value) / limit if math.isfinite(value) else math.inf
+        if ratio > worst:                   # the first of equals, as max() would pick
+            worst, worst_name = ratio, name
+    limiting = worst_name if worst > 1.0 else ""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        fraction = (drag - drag_clean) / drag_clean if drag_clean else math.nan
+    return TrimState(mach, tas, rudder, aileron, elevator, bank, alpha, beta, fraction, drag,
+                     fuel_flow, limiting, cl)
 
 
 @dataclass(frozen=True)
@@ -118,7 +133,10 @@ def default_fuel_on_board_kg(model: PerformanceModel, mass_kg: float) -> float:
 
 def trim_of(sol: ConditionSolution, mach: float) -> TrimState:
     """Trim at one speed of the condition (its bank policy), read off the solution."""
-    return trim_state(sol.model, sol.level_at(mach))
+    values = sol.values_at(mach, TRIM_FIELDS)
+    if values is None:
+        return trim_state(sol.model, sol.level_at(mach))
+    return trim_from_values(sol.model, *values)
 
 
 def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,

@@ -220,6 +220,21 @@ class ConditionSolution:
         lf = self.cruise
         return np.stack([self.row(getattr(lf, k), 0) for k in _LF_ARRAYS])
 
+    def values_at(self, mach: float, names: tuple[str, ...]) -> list[float] | None:
+        """Some fields of :meth:`level_at` as floats (interpolated); None off the grid."""
+        if not (self.mach[0] <= mach <= self.mach[-1]):
+            return None
+        memo = self.__dict__.setdefault("_substacks", {})
+        sub = memo.get(names)
+        if sub is None:
+            sub = memo[names] = np.ascontiguousarray(
+                self._cruise_stack[[_LF_ARRAYS.index(n) for n in names]])
+        i, w = quadratic_weights(self.mach, mach)
+        out = (sub[:, i - 1:i + 2] @ w).tolist()
+        if "mach" in names:
+            out[names.index("mach")] = float(mach)      # exact, not an interpolation of it
+        return out
+
     def level_at(self, mach: float) -> LevelFlight:
         """Level flight at one Mach (initial mass, the bank policy): interpolated off the grid
         (quadratic), or solved directly off the grid's ends."""
