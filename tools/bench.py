@@ -88,7 +88,7 @@ def bench_compute() -> None:
            f"median {np.median(ms):.2f} ms, p99 {np.percentile(ms, 99):.2f} ms")
 
 
-def bench_latency(seconds: float, on_input: bool = False) -> None:
+def bench_latency(seconds: float, on_input: bool = False, executor: str = "single") -> None:
     import rclpy
     from oei_advisor_msgs.msg import AirData, EngineState, SpeedAdvisory
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -99,7 +99,8 @@ def bench_latency(seconds: float, on_input: bool = False) -> None:
 
     from oei_advisor.ros.conversions import air_data_to_msg, engine_state_to_msg, stamp_to_s
 
-    node_proc = subprocess.Popen([str(BIN / "oei-advisor-node"), "--ros-args", "-p",
+    node_proc = subprocess.Popen([str(BIN / "oei-advisor-node"), "--executor", executor,
+                                  "--ros-args", "-p",
                                   "advisory_rate_hz:=50.0", "-p",
                                   f"publish_on_input:={'true' if on_input else 'false'}"],
                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -120,9 +121,17 @@ def bench_latency(seconds: float, on_input: bool = False) -> None:
     hop_lat: list[float] = []
     clock = node.get_clock()
     now = lambda: clock.now().nanoseconds * 1e-9  # noqa: E731
-    node.create_subscription(SpeedAdvisory, "advisor/speed",
-                             lambda m: adv_lat.append(now() - stamp_to_s(m.header.stamp)),
-                             latched)
+    seen: set[float] = set()
+
+    def on_advisory(msg: SpeedAdvisory) -> None:
+        """The latency of an input is to the FIRST advisory made from it: the timer's later
+        advisories repeat the same input stamp and would count the timer's phase instead."""
+        stamp = stamp_to_s(msg.header.stamp)
+        if stamp not in seen:
+            seen.add(stamp)
+            adv_lat.append(now() - stamp)
+
+    node.create_subscription(SpeedAdvisory, "advisor/speed", on_advisory, latched)
     node.create_subscription(Header, "bench/pong",
                              lambda m: hop_lat.append((now() - stamp_to_s(m.stamp)) / 2),
                              sensor)
@@ -151,7 +160,8 @@ def bench_latency(seconds: float, on_input: bool = False) -> None:
             p.wait(timeout=10)
     a = np.array(adv_lat) * 1e3
     h = np.array(hop_lat) * 1e3
-    mode = "on each input" if on_input else "50 Hz timer"
+    mode = ("on each input" if on_input else "50 Hz timer") + \
+        (", EventsExecutor" if executor == "events" else "")
     report(f"latency: input -> advisory receipt ({seconds:.0f} s, 50 Hz in, {mode})",
            f"p50 {np.median(a):.2f} ms, p99 {np.percentile(a, 99):.2f} ms"
            f" (n={len(a)})")
@@ -326,6 +336,7 @@ def main() -> int:
     args = ap.parse_args()
     benches = {"compute": bench_compute, "latency": lambda: bench_latency(args.seconds),
                "latency_on_input": lambda: bench_latency(args.seconds, on_input=True),
+               "latency_events": lambda: bench_latency(args.seconds, True, "events"),
                "bridge": bench_bridge, "recorder": bench_recorder, "replay": bench_replay,
                "player": bench_player, "player_timing": bench_player_timing,
                "writer": bench_writer, "fuzz": bench_fuzz}

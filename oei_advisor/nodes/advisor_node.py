@@ -41,7 +41,8 @@ from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft, varian
 from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
 from oei_advisor.perf.cruise import Objective, Schedule
 from oei_advisor.ros.conversions import (
-    advisories_to_msgs,
+    advisory_speed_msg,
+    advisory_trim_turn_msgs,
     air_data_from_msg,
     diagnostics_to_msg,
     engine_state_from_msg,
@@ -64,6 +65,7 @@ SCHEDULES = {"constant_altitude_constant_speed": Schedule.CONSTANT_ALTITUDE_CONS
              "constant_altitude_constant_lift": Schedule.CONSTANT_ALTITUDE_CONSTANT_LIFT}
 WATCHDOG_PERIOD_S = 1.0          # steady-clock period of the watchdog
 CLOCK_STOPPED_S = 2.0            # a /clock that has not moved for this long is "stopped"
+DIAGNOSTICS_PERIOD_S = 1.0       # /diagnostics when unchanged (at once when it changes)
 
 
 def _float_range(lo: float, hi: float) -> list[FloatingPointRange]:
@@ -132,6 +134,8 @@ class AdvisorNode(Node):
         self._last_ros_ns = -1
         self._ros_clock_moved_steady_s = self._steady_s()
         self.watchdog = self.create_timer(WATCHDOG_PERIOD_S, self._watchdog, clock=self._steady)
+        self._last_diagnostics: tuple | None = None
+        self._last_diag_steady_s = -1e9
         self.get_logger().info(
             f"OEI advisor up: {self.advisor.aircraft.name}, model '{variant}', objective "
             f"{self.get_parameter('objective').value}")
@@ -220,32 +224,78 @@ class AdvisorNode(Node):
             self.publish_advisories()
 
     def publish_advisories(self, watchdog_reason: str = "") -> None:
+        """Compute and publish. The speed advisory goes first (what the latency is measured
+        on), then trim and turn; /diagnostics when its content changes, else once a second
+        (diagnostic_updater's rate: its building and sending cost as much as the advisory)."""
         now_s = self._now_s()
         problem = self.clock_problem()
         if watchdog_reason and not problem and watchdog_reason.startswith("no advisory"):
             self.get_logger().warning(f"advisory timer silent: {watchdog_reason}")
         result = self.advisor.compute(now_s, clock_problem=problem)
         try:
-            speed, trim, turn = advisories_to_msgs(result, self.frame_id)
-            diag = diagnostics_to_msg(result.diagnostics, s_to_stamp(now_s))
+            speed = advisory_speed_msg(result, self.frame_id)
         except Exception as exc:      # the last line of defence: never silence
-            reason = f"advisory could not be built: {type(exc).__name__}: {exc}"
-            self.get_logger().error(reason)
-            speed, trim, turn, diag = invalid_msgs(reason, now_s, self.frame_id)
+            self._publish_unbuildable(exc, now_s)
+            return
         self.pub_speed.publish(speed)
+        try:
+            trim, turn = advisory_trim_turn_msgs(result, self.frame_id)
+        except Exception as exc:
+            self._publish_unbuildable(exc, now_s, speed_sent=True)
+            return
+        self.pub_trim.publish(trim)
+        self.pub_turn.publish(turn)
+        steady = self._steady_s()
+        self._last_publish_steady_s = steady
+        if result.diagnostics != self._last_diagnostics or \
+                steady - self._last_diag_steady_s >= DIAGNOSTICS_PERIOD_S:
+            try:
+                self.pub_diag.publish(diagnostics_to_msg(result.diagnostics, s_to_stamp(now_s)))
+            except Exception as exc:
+                self._publish_unbuildable(exc, now_s, speed_sent=True)
+                return
+            self._last_diagnostics = result.diagnostics
+            self._last_diag_steady_s = steady
+
+    def _publish_unbuildable(self, exc: Exception, now_s: float, speed_sent: bool = False
+                             ) -> None:
+        reason = f"advisory could not be built: {type(exc).__name__}: {exc}"
+        self.get_logger().error(reason)
+        speed, trim, turn, diag = invalid_msgs(reason, now_s, self.frame_id)
+        self.pub_speed.publish(speed)          # a bad speed advisory sent before is corrected
         self.pub_trim.publish(trim)
         self.pub_turn.publish(turn)
         self.pub_diag.publish(diag)
+        self._last_diagnostics = None
         self._last_publish_steady_s = self._steady_s()
 
 
 def main(argv: list[str] | None = None) -> int:
     own, full = split_args(argv)
-    node_parser("oei-advisor-node", "Run the OEI performance advisor: air_data and "
-                "engine_state in, advisor/speed, advisor/trim, advisor/turn and /diagnostics "
-                "out.", PARAMETERS).parse_args(own)
-    return run_node("oei-advisor-node", full, AdvisorNode, rclpy.spin,
+    parser = node_parser("oei-advisor-node", "Run the OEI performance advisor: air_data and "
+                         "engine_state in, advisor/speed, advisor/trim, advisor/turn and "
+                         "/diagnostics out.", PARAMETERS)
+    parser.add_argument("--executor", choices=("single", "events"), default="single",
+                        help="rclpy executor: the SingleThreadedExecutor, or rclpy's "
+                        "experimental EventsExecutor (lower dispatch overhead)")
+    args = parser.parse_args(own)
+    spin = spin_events if args.executor == "events" else rclpy.spin
+    return run_node("oei-advisor-node", full, AdvisorNode, spin,
                     (AircraftDataError, ValueError))
+
+
+def spin_events(node: Node) -> None:
+    """Spin on rclpy's EventsExecutor until shutdown (its spin() does not return on SIGINT in
+    this rclpy, so the loop checks the context)."""
+    from rclpy.experimental import EventsExecutor
+
+    executor = EventsExecutor(context=node.context)
+    executor.add_node(node)
+    try:
+        while node.context.ok():
+            executor.spin_once(timeout_sec=0.2)
+    finally:
+        executor.shutdown()
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@ condition's solution (:func:`optimum_of`)."""
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -158,14 +159,14 @@ def _parabolic_vertex(x: np.ndarray, y: np.ndarray, i: int) -> float:
     """Vertex of the parabola through (x, y)[i-1:i+2], clamped to that bracket."""
     if i == 0 or i == len(x) - 1:
         return float(x[i])
-    x0, x1, x2 = x[i - 1:i + 2]
-    y0, y1, y2 = y[i - 1:i + 2]
+    x0, x1, x2 = x[i - 1:i + 2].tolist()
+    y0, y1, y2 = y[i - 1:i + 2].tolist()
     denom = (x0 - x1) * (x0 - x2) * (x1 - x2)
     a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / denom
     b = (x2**2 * (y0 - y1) + x1**2 * (y2 - y0) + x0**2 * (y1 - y2)) / denom
-    if a >= 0:
+    if not a < 0:
         return float(x1)
-    return float(np.clip(-b / (2 * a), x0, x2))
+    return min(max(-b / (2 * a), x0), x2)
 
 
 def usable_speed_range(envelope: SpeedEnvelope, model: PerformanceModel) -> tuple[float, float]:
@@ -238,16 +239,20 @@ def optimum_of(sol: ConditionSolution, objective: Objective, envelope: SpeedEnve
     else:
         values = res.range_m if objective is Objective.RANGE else res.endurance_s
     grid = sol.mach
-    inside = np.flatnonzero((grid >= lo) & (grid <= hi) & np.isfinite(values))
-    if inside.size == 0:
-        i = int(np.clip(np.searchsorted(grid, 0.5 * (lo + hi)), 1, grid.size - 2))
+    step = float(grid[1] - grid[0])
+    i0 = max(math.ceil((lo - grid[0]) / step - 1e-9), 0)          # first grid point >= lo
+    i1 = min(math.floor((hi - grid[0]) / step + 1e-9), grid.size - 1)
+    window = values[i0:i1 + 1]
+    if window.size == 0 or np.isnan(window).all():
+        i = int(min(max(round((0.5 * (lo + hi) - grid[0]) / step), 1), grid.size - 2))
     else:
-        i = int(inside[np.argmax(values[inside])])
-    mach = float(np.clip(_parabolic_vertex(grid, values, i), lo, hi))
+        i = i0 + int(np.nanargmax(window))
+    mach = min(max(_parabolic_vertex(grid, values, i), lo), hi)
     j, w = quadratic_weights(grid, mach)
-    take = slice(j - 1, j + 2)
-    tas, rng, end = (float(x[take] @ w) for x in (res.tas_mps, res.range_m, res.endurance_s))
-    sr, ff = (float(x[take] @ w) for x in (res.specific_range_mpkg, res.fuel_flow_kgps))
+    stack = np.stack((res.tas_mps[j - 1:j + 2], res.range_m[j - 1:j + 2],
+                      res.endurance_s[j - 1:j + 2], res.specific_range_mpkg[j - 1:j + 2],
+                      res.fuel_flow_kgps[j - 1:j + 2]))
+    tas, rng, end, sr, ff = (stack @ w).tolist()
     tol = 2e-3
     limited = "low" if mach - lo < tol else ("high" if hi - mach < tol else "")
     return Optimum(objective, mach, tas, rng / perf_factor, end / perf_factor,

@@ -5,6 +5,7 @@ altitude, each read off a condition's solution (:mod:`oei_advisor.perf.solution`
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -52,8 +53,8 @@ class SpeedEnvelope:
     @property
     def lowest_usable_mach(self) -> float:
         """The slowest speed that is above stall, above Vmca and sustainable."""
-        candidates = [self.stall_mach, self.min_level_mach, self.vmca_mach, MACH_FLOOR]
-        return float(np.nanmax(np.asarray(candidates, dtype=float)))
+        candidates = (self.stall_mach, self.min_level_mach, self.vmca_mach, MACH_FLOOR)
+        return float(max(x for x in candidates if not math.isnan(x)))
 
 
 def max_operating_mach(model: PerformanceModel, altitude_m: ArrayLike) -> np.ndarray:

@@ -181,6 +181,24 @@ class PerformanceModel:
             drag = drag_clean + lat.drag_windmill_n + lat.drag_controls_n
         return Forces(m, q, weight, cl, cd_clean, drag_clean, lat, drag)
 
+    def control_demand(self, mach: np.ndarray, atm: Atmosphere, mass_kg: float,
+                       engine_out: EngineOut, bank_rad: np.ndarray, live_thrust_n: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray]:
+        """Rudder and aileron (rad) of the Eq. 20 trim with the live engine's thrust given
+        (Eq. 22), rows of ``bank_rad`` (NaN: zero sideslip) against the Mach grid: what Vmca is
+        read from. The same trim as :meth:`forces` with ``live_thrust_n``, without the drag."""
+        m = np.asarray(mach, dtype=float)
+        qs = dynamic_pressure_pa(m, atm.pressure_pa) * self.wing_area_m2
+        w = (mass_kg * G0_MPS2) / qs
+        affine = self._lateral_affine(w, engine_out, np.asarray(bank_rad), False)
+        k = engine_out.dead_side_sign * self.engine_arm_m / self.span_m
+        u = k * (live_thrust_n + qs * self.aero.windmilling_drag_coefficient(m)) / qs
+        (_, pa, pr, _), (_, sa, sr, _) = affine.per_w, affine.slope
+        rudder, aileron = pr * w + sr * u, pa * w + sa * u
+        if affine.const is not None:
+            rudder, aileron = rudder + affine.const[2], aileron + affine.const[1]
+        return rudder, aileron
+
     def level_flight(
         self,
         mach: ArrayLike,

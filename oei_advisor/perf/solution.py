@@ -77,9 +77,10 @@ def lateral_policy(model: PerformanceModel, condition: FlightCondition) -> dict:
 
 def quadratic_weights(grid: np.ndarray, x: float) -> tuple[int, np.ndarray]:
     """Index i and weights of the 3-point Lagrange interpolation at x on a uniform grid."""
-    h = grid[1] - grid[0]
-    i = int(min(max(round((x - grid[0]) / h), 1), grid.size - 2))
-    t = (x - grid[i]) / h
+    g0 = float(grid[0])
+    h = float(grid[1]) - g0
+    i = int(min(max(round((x - g0) / h), 1), grid.size - 2))
+    t = (x - (g0 + i * h)) / h
     return i, np.array([0.5 * t * (t - 1.0), 1.0 - t * t, 0.5 * t * (t + 1.0)])
 
 
@@ -167,11 +168,11 @@ class ConditionSolution:
         c, model = self.condition, self.model
         phi = abs(c.turn_bank_rad)
         banks = np.array([[self.policy_bank], [-phi], [phi]])
-        f = model.forces(self.control_mach[None, :], self.atm, c.mass_kg, c.engine_out,
-                         bank_rad=banks, live_thrust_n=self._thrust_one_engine[None, :])
+        rudder, aileron = model.control_demand(self.control_mach, self.atm, c.mass_kg,
+                                               c.engine_out, banks, self._thrust_one_engine)
         lim = model.aircraft.limits
-        return np.maximum(np.abs(f.lateral.rudder_rad) / lim.rudder_rad,
-                          np.abs(f.lateral.aileron_rad) / lim.aileron_rad) - 1.0
+        return np.maximum(np.abs(rudder) * (1.0 / lim.rudder_rad),
+                          np.abs(aileron) * (1.0 / lim.aileron_rad)) - 1.0
 
     @cached_property
     def levels(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -227,8 +228,9 @@ class ConditionSolution:
         memo = self.__dict__.setdefault("_substacks", {})
         sub = memo.get(names)
         if sub is None:
-            sub = memo[names] = np.ascontiguousarray(
-                self._cruise_stack[[_LF_ARRAYS.index(n) for n in names]])
+            lf = self.cruise
+            sub = memo[names] = np.stack([self.row(np.asarray(getattr(lf, n)), 0)
+                                          for n in names])
         i, w = quadratic_weights(self.mach, mach)
         out = (sub[:, i - 1:i + 2] @ w).tolist()
         if "mach" in names:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import enum
 import functools
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -185,18 +185,19 @@ class TurnMargins:
 BANK_SWEEP_POINTS = 61
 
 
-def _side(sol: ConditionSolution, ctrl: TurnControls, side: TurnSide, bank_mag: float,
-          banked_rudder_rad: float, qsb: float) -> SideMargins:
-    """One side's margins from its share of the batched turn controls: the set bank first,
-    then the bank sweep."""
+def _side(sol: ConditionSolution, ctrl: TurnControls, part: slice, side: TurnSide,
+          bank_mag: float, banked_rudder_rad: float, qsb: float) -> SideMargins:
+    """One side's margins from its ``part`` of the batched turn controls: the set bank
+    first, then the bank sweep."""
     model, c = sol.model, sol.condition
     lim = model.aircraft.limits
     bank = (-1.0 if side is TurnSide.LEFT else 1.0) * bank_mag
-    sweep = slice(1, None)
+    sweep = slice(part.start + 1, part.stop)
     ok = (np.abs(ctrl.rudder_rad[sweep]) <= lim.rudder_rad) & \
         (np.abs(ctrl.aileron_rad[sweep]) <= lim.aileron_rad) & \
         (np.abs(ctrl.elevator_rad[sweep]) <= lim.elevator_rad)
     max_bank = float(np.abs(ctrl.bank_rad[sweep][ok]).max()) if ok[0] else 0.0
+    ctrl_first = part.start
     if c.engine_out is EngineOut.NONE:
         vmca = float("nan")
         yaw = 0.0
@@ -207,9 +208,9 @@ def _side(sol: ConditionSolution, ctrl: TurnControls, side: TurnSide, bank_mag: 
         # §6.5.1-6.5.2: the yawing moment the rudder must supply in banked straight flight
         # (bank held, sideslip free, Eq. 20), = -Cnδr δr q S b
         yaw = float(-model.aircraft.aero.cn_delta_r_per_rad * banked_rudder_rad * qsb)
-    rudder = float(ctrl.rudder_rad[0])
-    return SideMargins(side, bank, yaw, rudder, float(ctrl.aileron_rad[0]), vmca, max_bank,
-                       lim.rudder_rad - abs(rudder))
+    rudder = float(ctrl.rudder_rad[ctrl_first])
+    return SideMargins(side, bank, yaw, rudder, float(ctrl.aileron_rad[ctrl_first]), vmca,
+                       max_bank, lim.rudder_rad - abs(rudder))
 
 
 def _bank_sweep(bank_mag: float) -> np.ndarray:
@@ -229,11 +230,9 @@ def turn_margins_of(sol: ConditionSolution, mach: float) -> TurnMargins:
     banked = (0.0, 0.0) if c.engine_out is EngineOut.NONE else sol.banked_at(mach)
     ctrl = turn_controls(sol.model, lf, c.engine_out, _bank_sweep(bank_mag))
     n = BANK_SWEEP_POINTS + 1
-    halves = [TurnControls(*(np.asarray(getattr(ctrl, f.name))[k * n:(k + 1) * n]
-                             for f in fields(TurnControls))) for k in (0, 1)]
     qsb = float(lf.dynamic_pressure_pa) * sol.model.wing_area_m2 * sol.model.span_m
-    left = _side(sol, halves[0], TurnSide.LEFT, bank_mag, banked[0], qsb)
-    right = _side(sol, halves[1], TurnSide.RIGHT, bank_mag, banked[1], qsb)
+    left = _side(sol, ctrl, slice(0, n), TurnSide.LEFT, bank_mag, banked[0], qsb)
+    right = _side(sol, ctrl, slice(n, 2 * n), TurnSide.RIGHT, bank_mag, banked[1], qsb)
     return TurnMargins(c.engine_out, mach * sol.speed_of_sound_mps, bank_mag, left, right)
 
 

@@ -190,13 +190,22 @@ def diagnostics_to_msg(entries: tuple[DiagnosticEntry, ...], stamp: Time,
     return arr
 
 
-def advisories_to_msgs(a: Advisories, frame_id: str = "base_link"
-                       ) -> tuple[SpeedAdvisory, TrimAdvisory, TurnAdvisory]:
+def advisory_speed_msg(a: Advisories, frame_id: str = "base_link") -> SpeedAdvisory:
     speed = speed_to_msg(a.speed, frame_id)
     speed.computed_at = s_to_stamp(a.computed_at_s)
     speed.air_data_stamp = s_to_stamp(a.air_data_stamp_s)
     speed.engine_state_stamp = s_to_stamp(a.engine_state_stamp_s)
-    return speed, trim_to_msg(a.trim, frame_id), turn_to_msg(a.turn, frame_id)
+    return speed
+
+
+def advisory_trim_turn_msgs(a: Advisories, frame_id: str = "base_link"
+                            ) -> tuple[TrimAdvisory, TurnAdvisory]:
+    return trim_to_msg(a.trim, frame_id), turn_to_msg(a.turn, frame_id)
+
+
+def advisories_to_msgs(a: Advisories, frame_id: str = "base_link"
+                       ) -> tuple[SpeedAdvisory, TrimAdvisory, TurnAdvisory]:
+    return (advisory_speed_msg(a, frame_id), *advisory_trim_turn_msgs(a, frame_id))
 
 
 def invalid_msgs(reason: str, now_s: float, frame_id: str = "base_link"
