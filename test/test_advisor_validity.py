@@ -134,6 +134,35 @@ def test_accelerating_at_full_thrust_does_not_move_the_perf_factor() -> None:
     assert abs(adv.perf.factor - before) < 0.005
 
 
+def test_a_dive_and_pull_up_at_full_thrust_does_not_move_the_perf_factor() -> None:
+    """Found in the short demo (issue 11): the autopilot dived (-5 m/s) and climbed back
+    (+1 m/s) while accelerating at full thrust. Averaged over the window the climb and the
+    acceleration terms cancelled, and a ratio of 1.75 moved the factor by 0.03. Every sample
+    must be level (within 100 ft/min)."""
+    adv = settled()
+    before = adv.perf.factor
+    t, mach = T0 + 0.05, 0.42
+    for k in range(400):                 # 20 s: a 4 s dive, then a climb, speed rising
+        vz = -5.0 if k < 80 else 1.0
+        fed(adv, t, air_kw={"mach": mach, "vertical_speed_mps": vz}, ff=1.08)
+        mach += 0.0003 * 0.05
+        t += 0.05
+    assert abs(adv.perf.factor - before) < 0.005
+
+
+def test_a_throttle_step_is_not_steady_until_it_has_settled() -> None:
+    """The fuel flow moves before the speed does: a window that holds a 20 % step in the burn
+    is not steady, whatever the kinematics say."""
+    from oei_advisor.advisor.perf_factor import STEADY_FUEL_FLOW_SPREAD
+    adv = settled()
+    t = T0 + 0.05
+    for k in range(40):                  # 2 s: the step lands in the window
+        fed(adv, t, ff=0.6 if k < 20 else 0.72)
+        t += 0.05
+    assert adv.perf.fuel_flow_spread() > STEADY_FUEL_FLOW_SPREAD
+    assert not adv.perf.steady()
+
+
 def _two(e0: dict, e1: dict) -> EngineStateInput:
     base = dict(running=True, n1_fraction=0.85, fuel_flow_kgps=0.6)
     return EngineStateInput(T0 + 0.1, (EngineInput(**{**base, **e0}), EngineInput(**{**base,

@@ -21,22 +21,24 @@ def model() -> PerformanceModel:
 
 def test_an_advisory_is_one_solve(model: PerformanceModel, monkeypatch: pytest.MonkeyPatch
                                   ) -> None:
-    """analyse_point with one engine out: the force balance is evaluated twice (the present
-    altitude's rows; the control demand for Vmca), never per figure. The pre-issue-11 core
-    called level_flight 23 times for the same advisory."""
+    """analyse_point with one engine out: the force balance is evaluated once (the present
+    altitude's rows, all of them in one call) and the control demand once (Vmca, both turn
+    sides), never per figure. The pre-issue-11 core called level_flight 23 times for the same
+    advisory."""
     analyse_point(model, 3048.0, 60_000.0, EngineOut.RIGHT)    # the altitude capability, once
-    calls: list[tuple] = []
-    real = model.forces
+    calls: list[str] = []
+    for name in ("forces", "control_demand"):
+        real = getattr(model, name)
 
-    def counting(*args, **kwargs):
-        calls.append(np.shape(args[0]))
-        return real(*args, **kwargs)
+        def counting(*args, _real=real, _name=name, **kwargs):
+            calls.append(_name)
+            return _real(*args, **kwargs)
 
-    monkeypatch.setattr(model, "forces", counting)
+        monkeypatch.setattr(model, name, counting)
     monkeypatch.setattr(model, "level_flight", lambda *a, **k: pytest.fail("re-solved"))
     p = analyse_point(model, 3100.0, 59_000.0, EngineOut.RIGHT, mach=0.45)
     assert p.best_range.feasible and p.trim is not None
-    assert len(calls) == 2, calls
+    assert sorted(calls) == ["control_demand", "forces"], calls
 
 
 @pytest.mark.parametrize("eo", [EngineOut.NONE, EngineOut.RIGHT, EngineOut.LEFT])

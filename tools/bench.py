@@ -2,22 +2,31 @@
 
     python tools/bench.py [--seconds 60] [--only NAME ...]
 
-  compute     one full advisory computation (oei-perf bench), and a cached one
+  compute     one full advisory computation, AEO and OEI (uncached, a new condition each
+              time), and the advisor core's per-input cost (update + compute, a sensor-noisy
+              Mach: the condition's solution is reused, the trim re-read)
+  sweep       the 1,254-point sweep of issue 11 (38 altitudes x 11 masses x 3 engine states)
   latency     input publish -> advisory receipt over DDS (advisor in its own process, inputs at
               50 Hz, 50 Hz timer), beside the bare rclpy one-hop latency in the same run
   latency_on_input   the same with publish_on_input (an advisory per input sample)
   bridge      the sim bridge's speed in x real time while it publishes at 50 Hz
-  recorder    recorder throughput (small messages flat out; 10 topics x 100 Hz) and loss
+  recorder    recorder throughput (small messages flat out; 10 topics x 100 Hz) and loss,
+              beside a bare rclpy raw subscriber flooded the same way (the ceiling)
   replay      offline replay speed in x real time
   player      player CPU use at rate 1
   player_timing  the player's send-interval error at rate 1 (p50, p99)
   writer      our bag writer against rosbags' MCAP writer
   fuzz        tools/fuzz_advisor.py: 10,000 malformed inputs against a live node
+
+Every figure is printed and also written, with its key, to out/bench/bench.json (the keys of
+issue 11: compute_aeo_ms, compute_oei_ms, core_per_input_ms, latency_p50_ms, latency_p99_ms,
+hop_p50_ms, hop_p99_ms, replay_x, sweep_s, bridge_x, recorder_msgps, rclpy_ceiling_msgps).
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import signal
 import subprocess
@@ -36,11 +45,34 @@ os.environ.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", _PROFILE)
 os.environ.setdefault("FASTDDS_DEFAULT_PROFILES_FILE", _PROFILE)
 os.environ.setdefault("ROS_DOMAIN_ID", str(101 + os.getpid() % 50))
 RESULTS: list[tuple[str, str]] = []
+FIGURES: dict[str, float] = {}
+OUT = ROOT / "out" / "bench"
 
 
-def report(name: str, value: str) -> None:
+def report(name: str, value: str, **figures: float) -> None:
+    """Print one line; keep its figures (by key) for bench.json."""
     RESULTS.append((name, value))
+    FIGURES.update({k: round(float(v), 4) for k, v in figures.items()})
     print(f"{name:58} {value}", flush=True)
+
+
+def write_json() -> Path:
+    import json
+    import platform
+
+    OUT.mkdir(parents=True, exist_ok=True)
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True, cwd=ROOT).stdout.strip()
+    path = OUT / "bench.json"
+    old = json.loads(path.read_text()) if path.exists() else {}
+    figures = {**old.get("figures", {}), **FIGURES}      # a partial run (--only) keeps the rest
+    path.write_text(json.dumps({
+        "commit": commit, "time": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores, Python "
+                   f"{platform.python_version()}",
+        "figures": dict(sorted(figures.items())),
+        "lines": [{"name": n, "value": v} for n, v in RESULTS]}, indent=1) + "\n")
+    return path
 
 
 def _cpu_s(pid: int) -> float:
@@ -62,30 +94,59 @@ def bench_compute() -> None:
     from oei_advisor.perf.point import analyse_point
 
     model = PerformanceModel()
-    for eo in (EngineOut.NONE, EngineOut.RIGHT):
+    for eo, key in ((EngineOut.NONE, "compute_aeo_ms"), (EngineOut.RIGHT, "compute_oei_ms")):
         analyse_point(model, 10000 * FT_TO_M, 60000.0, eo)
         times = []
-        for i in range(200):
+        for i in range(300):
             t0 = time.perf_counter()
-            analyse_point(model, 10000 * FT_TO_M + i, 60000.0 - i, eo)
+            # a new condition every time (altitude and mass beyond the advisor's buckets)
+            analyse_point(model, 10000 * FT_TO_M + 7 * i, 60000.0 - 7 * i, eo)
             times.append(time.perf_counter() - t0)
         ms = np.array(times) * 1e3
         report(f"compute: full advisory, engine out {eo.value}",
-               f"median {np.median(ms):.2f} ms, p99 {np.percentile(ms, 99):.2f} ms")
+               f"median {np.median(ms):.2f} ms, p99 {np.percentile(ms, 99):.2f} ms",
+               **{key: float(np.median(ms))})
     adv = Advisor()
-    times = []
-    for i in range(2000):
+    per_input, compute_only = [], []
+    for i in range(3000):
         t = i * 0.02
-        adv.update_air_data(AirDataInput(t, 3048.0, 0.42))
+        noise = 0.0004 * math.sin(7.3 * i)         # a sensor's Mach noise
+        t0 = time.perf_counter()
+        adv.update_air_data(AirDataInput(t, 3048.0, 0.42 + noise), received_s=t)
         adv.update_engine_state(EngineStateInput(t, (
             EngineInput(0, SIDE_LEFT, True, 0.85, 0.7), EngineInput(1, SIDE_RIGHT, False, 0.1,
-                                                                      0.0)), 9000.0, 60000.0))
-        t0 = time.perf_counter()
+                                                                      0.0)), 9000.0, 60000.0),
+            received_s=t)
+        t1 = time.perf_counter()
         adv.compute(t + 0.001)
-        times.append(time.perf_counter() - t0)
-    ms = np.array(times[100:]) * 1e3
-    report("compute: advisor core per input (cache hits and misses)",
-           f"median {np.median(ms):.2f} ms, p99 {np.percentile(ms, 99):.2f} ms")
+        t2 = time.perf_counter()
+        per_input.append(t2 - t0)
+        compute_only.append(t2 - t1)
+    ms, cms = np.array(per_input[200:]) * 1e3, np.array(compute_only[200:]) * 1e3
+    report("compute: advisor core per input (update + compute)",
+           f"median {np.median(ms):.3f} ms, p99 {np.percentile(ms, 99):.3f} ms; compute alone "
+           f"median {np.median(cms):.3f} ms", core_per_input_ms=float(np.median(ms)),
+           core_compute_ms=float(np.median(cms)))
+
+
+def bench_sweep() -> None:
+    """Issue 11's sweep: 38 altitudes x 11 masses x 3 engine states, one advisory each."""
+    from oei_advisor.perf.atmosphere import FT_TO_M
+    from oei_advisor.perf.model import EngineOut, PerformanceModel
+    from oei_advisor.perf.point import analyse_point
+
+    model = PerformanceModel()
+    t0 = time.perf_counter()
+    n = 0
+    for eo in (EngineOut.NONE, EngineOut.RIGHT, EngineOut.LEFT):
+        for mass in np.linspace(42_000.0, 62_820.0, 11):
+            for ft in range(38):
+                analyse_point(model, ft * 1000 * FT_TO_M, float(mass), eo)
+                n += 1
+    wall = time.perf_counter() - t0
+    report(f"sweep: {n} points (38 altitudes x 11 masses x 3 engine states)",
+           f"{wall:.2f} s (first use of each engine state's altitude capability included)",
+           sweep_s=wall)
 
 
 def bench_latency(seconds: float, on_input: bool = False, executor: str = "single") -> None:
@@ -162,11 +223,17 @@ def bench_latency(seconds: float, on_input: bool = False, executor: str = "singl
     h = np.array(hop_lat) * 1e3
     mode = ("on each input" if on_input else "50 Hz timer") + \
         (", EventsExecutor" if executor == "events" else "")
+    prefix = {(True, "single"): "latency", (False, "single"): "latency_timer",
+              (True, "events"): "latency_events"}[(on_input, executor)]
+    hop_prefix = "hop" if prefix == "latency" else f"{prefix}_hop"
     report(f"latency: input -> advisory receipt ({seconds:.0f} s, 50 Hz in, {mode})",
            f"p50 {np.median(a):.2f} ms, p99 {np.percentile(a, 99):.2f} ms"
-           f" (n={len(a)})")
+           f" (n={len(a)})", **{f"{prefix}_p50_ms": float(np.median(a)),
+                                f"{prefix}_p99_ms": float(np.percentile(a, 99))})
     report("latency: bare rclpy one hop, same run (half a ping-pong)",
-           f"p50 {np.median(h):.3f} ms, p99 {np.percentile(h, 99):.3f} ms (n={len(h)})")
+           f"p50 {np.median(h):.3f} ms, p99 {np.percentile(h, 99):.3f} ms (n={len(h)})",
+           **{f"{hop_prefix}_p50_ms": float(np.median(h)),
+              f"{hop_prefix}_p99_ms": float(np.percentile(h, 99))})
 
 
 def bench_bridge() -> None:
@@ -181,12 +248,28 @@ def bench_bridge() -> None:
                     "-p", "duration_s:=1.0"], check=True, stdout=subprocess.DEVNULL,
                    stderr=subprocess.DEVNULL)
     startup = time.monotonic() - t0
+    x = sim_s / max(wall - startup, 1e-9)
     report("sim bridge: speed while publishing at 50 Hz (rtf 0)",
-           f"{sim_s / max(wall - startup, 1e-9):.0f}x real time ({sim_s:.0f} s sim in "
-           f"{wall - startup:.1f} s wall, start-up {startup:.1f} s excluded)")
+           f"{x:.0f}x real time ({sim_s:.0f} s sim in "
+           f"{wall - startup:.1f} s wall, start-up {startup:.1f} s excluded)", bridge_x=x)
 
 
-def _record(topics: list[str], publisher_args: list[str], label: str) -> None:
+def _raw_ceiling(topic: str, publisher_args: list[str]) -> float:
+    """A bare rclpy subscriber taking raw bytes (what a recorder must at least do), flooded by
+    the same publisher: messages per second received."""
+    sub = subprocess.Popen([sys.executable, str(ROOT / "tools" / "bench_raw_sub.py"), topic],
+                           stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    time.sleep(2.0)
+    subprocess.run([sys.executable, str(ROOT / "tools" / "bench_publisher.py"),
+                    *publisher_args], capture_output=True, text=True, check=True)
+    time.sleep(1.0)
+    sub.send_signal(signal.SIGINT)
+    out, _ = sub.communicate(timeout=30)
+    got, span = out.split()
+    return int(got) / max(float(span), 1e-9)
+
+
+def _record(topics: list[str], publisher_args: list[str], label: str, key: str = "") -> None:
     from oei_advisor.bag.reader import read_bag
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -205,11 +288,18 @@ def _record(topics: list[str], publisher_args: list[str], label: str) -> None:
         size = sum(len(m.data) for m in b.messages)
         span = b.duration_s or float(seconds)
         report(f"recorder: {label}", f"{got / span:,.0f} msg/s, {size / span / 1e6:.2f} MB/s, "
-               f"{int(sent) - got} lost of {int(sent)}")
+               f"{int(sent) - got} lost of {int(sent)}",
+               **({key: got / span} if key else {}))
 
 
 def bench_recorder() -> None:
-    _record(["/bench/t0"], ["flat", "1", "10"], "small messages flat out, 1 topic")
+    _record(["/bench/t0"], ["flat", "1", "10"], "small messages flat out, 1 topic",
+            "recorder_msgps")
+    ceiling = _raw_ceiling("/bench/t0", ["flat", "1", "10"])
+    report("recorder ceiling: bare rclpy raw subscriber, flooded the same way",
+           f"{ceiling:,.0f} msg/s (recorder at "
+           f"{100 * FIGURES.get('recorder_msgps', float('nan')) / ceiling:.0f} % of it)",
+           rclpy_ceiling_msgps=ceiling)
     _record([f"/bench/t{i}" for i in range(10)], ["rate", "10", "20"], "10 topics x 100 Hz")
 
 
@@ -222,7 +312,8 @@ def bench_replay() -> None:
     replay(bag)
     wall = time.perf_counter() - t0
     report("offline replay (oei_loiter, 700 s, 1 Hz advisories, 20 Hz inputs)",
-           f"{bag.duration_s / wall:.0f}x real time ({wall:.1f} s)")
+           f"{bag.duration_s / wall:.0f}x real time ({wall:.2f} s)",
+           replay_x=bag.duration_s / wall)
 
 
 def bench_player() -> None:
@@ -334,7 +425,8 @@ def main() -> int:
     ap.add_argument("--seconds", type=float, default=60.0, help="latency run length")
     ap.add_argument("--only", nargs="*", default=None)
     args = ap.parse_args()
-    benches = {"compute": bench_compute, "latency": lambda: bench_latency(args.seconds),
+    benches = {"compute": bench_compute, "sweep": bench_sweep,
+               "latency": lambda: bench_latency(args.seconds),
                "latency_on_input": lambda: bench_latency(args.seconds, on_input=True),
                "latency_events": lambda: bench_latency(args.seconds, True, "events"),
                "bridge": bench_bridge, "recorder": bench_recorder, "replay": bench_replay,
@@ -343,6 +435,7 @@ def main() -> int:
     for name, fn in benches.items():
         if args.only is None or name in args.only:
             fn()
+    print(f"figures written to {write_json().relative_to(ROOT)}")
     return 0
 
 

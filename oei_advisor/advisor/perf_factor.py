@@ -10,9 +10,13 @@ it:
 - the ratios of the last ``window_samples`` samples are kept and the filter follows their
   MEDIAN: a glitch is outvoted, and a new level must hold for more than half the window
   (≥ 2.5 s of input time at the defaults) before the factor moves toward it;
-- the window must be steady: wings within ±6° of level, and the thrust the level-flight model
+- the window must be steady: wings within ±6° of level, every sample within
+  ``STEADY_VERTICAL_SPEED_MPS`` (100 ft/min) of level flight, the thrust the level-flight model
   does not see (acceleration m·dV/dt and climb W·Vz/V, averaged over the window) under
-  ``STEADY_EXCESS_THRUST_FRACTION`` of the modelled drag.
+  ``STEADY_EXCESS_THRUST_FRACTION`` of the modelled drag, and the measured fuel flow itself
+  steady, its spread over the window under ``STEADY_FUEL_FLOW_SPREAD`` of its median: a thrust
+  change shows in the fuel flow seconds before it shows in the speed (the engine spools up
+  first), so a window that has just begun to accelerate still looks steady to the kinematics.
 
 Why 3 %: the level-flight model meets the flight manual's rows to within about ±3 % (README,
 validation), so a sample burning more than that for acceleration or climb would bias the factor
@@ -36,6 +40,13 @@ from oei_advisor.perf.atmosphere import G0_MPS2
 
 STEADY_ROLL_RAD = math.radians(6.0)
 STEADY_EXCESS_THRUST_FRACTION = 0.03
+# steady cruise holds its fuel flow within a few tenths of a percent over seconds (the sim's at
+# 10 kft: ±0.3 % over 4 s); 3 %, the model's own agreement, is the bound
+STEADY_FUEL_FLOW_SPREAD = 0.03
+# the level-flight model is for level flight: 100 ft/min (the usual level-flight tolerance). The
+# window-averaged energy test alone is fooled by a dive-and-pull-up, whose climb and
+# acceleration terms cancel in the average while the engine runs at full thrust.
+STEADY_VERTICAL_SPEED_MPS = 0.508
 MODES = ("estimate", "frozen", "fixed")
 
 
@@ -113,9 +124,16 @@ class PerfFactorEstimator:
             fractions.append((s.mass_kg * accel + climb) / s.modelled_drag_n)
         return sum(fractions) / n
 
+    def fuel_flow_spread(self) -> float:
+        """(max - min)/median of the measured fuel flow over the window."""
+        flows = [s.measured_kgps for s in self._window]
+        return (max(flows) - min(flows)) / statistics.median(flows) if flows else 0.0
+
     def steady(self) -> bool:
-        return (all(abs(s.roll_rad) < STEADY_ROLL_RAD for s in self._window)
-                and abs(self.excess_thrust_fraction()) < STEADY_EXCESS_THRUST_FRACTION)
+        return (all(abs(s.roll_rad) < STEADY_ROLL_RAD and
+                    abs(s.vertical_speed_mps) <= STEADY_VERTICAL_SPEED_MPS for s in self._window)
+                and abs(self.excess_thrust_fraction()) < STEADY_EXCESS_THRUST_FRACTION
+                and self.fuel_flow_spread() < STEADY_FUEL_FLOW_SPREAD)
 
     def update(self, sample: FuelSample) -> bool:
         """Look at one sample (``stamp_s``: the air data's stamp); returns True when the
