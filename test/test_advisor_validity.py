@@ -135,16 +135,16 @@ def test_accelerating_at_full_thrust_does_not_move_the_perf_factor() -> None:
 
 
 def test_a_dive_and_pull_up_at_full_thrust_does_not_move_the_perf_factor() -> None:
-    """Found in the short demo (issue 11): the autopilot dived (-5 m/s) and climbed back
-    (+1 m/s) while accelerating at full thrust. Averaged over the window the climb and the
-    acceleration terms cancelled, and a ratio of 1.75 moved the factor by 0.03. Every sample
-    must be level (within 100 ft/min)."""
+    """Found in the short demo (issue 11): the autopilot dived and climbed back while
+    accelerating at full thrust. Averaged over the window, the climb term (W·Vz/V < 0) and the
+    acceleration term (m·dV/dt > 0) cancelled, and a fuel-flow ratio of 1.75 moved the factor
+    by 0.03. Here: 0.1 m/s² of acceleration while sinking at 1.4 m/s, which the energy balance
+    alone calls steady (a·V/g = 1.4 m/s). Every sample must be level (within 100 ft/min)."""
     adv = settled()
     before = adv.perf.factor
     t, mach = T0 + 0.05, 0.42
-    for k in range(400):                 # 20 s: a 4 s dive, then a climb, speed rising
-        vz = -5.0 if k < 80 else 1.0
-        fed(adv, t, air_kw={"mach": mach, "vertical_speed_mps": vz}, ff=1.08)
+    for _ in range(400):                 # 20 s
+        fed(adv, t, air_kw={"mach": mach, "vertical_speed_mps": -1.4}, ff=1.08)
         mach += 0.0003 * 0.05
         t += 0.05
     assert abs(adv.perf.factor - before) < 0.005
