@@ -4,8 +4,8 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 224899999857
   starting_time:
-    nanoseconds_since_epoch: 1797212125004195213
-  message_count: 14093
+    nanoseconds_since_epoch: 1797222877778316975
+  message_count: 14067
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -28,7 +28,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 229
+    message_count: 230
   - topic_metadata:
       name: /advisor/trim
       type: oei_advisor_msgs/msg/TrimAdvisory
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 229
+    message_count: 230
   - topic_metadata:
       name: /advisor/turn
       type: oei_advisor_msgs/msg/TurnAdvisory
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 229
+    message_count: 230
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 229
+    message_count: 200
   - topic_metadata:
       name: /air_data
       type: oei_advisor_msgs/msg/AirData
@@ -168,13 +168,13 @@ rosbag2_bagfile_information:
   files:
   - path: bad_data_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797212125004195213
+      nanoseconds_since_epoch: 1797222877778316975
     duration:
       nanoseconds: 224899999857
-    message_count: 14093
+    message_count: 14067
   custom_data:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '8'
+    dropped_before_clock: '11'
   ros_distro: jazzy

@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 299549999952
+    nanoseconds: 299899999857
   starting_time:
-    nanoseconds_since_epoch: 1797211832836801052
-  message_count: 19182
+    nanoseconds_since_epoch: 1797222609958596945
+  message_count: 19208
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 302
+    message_count: 303
   - topic_metadata:
       name: /advisor/turn
       type: oei_advisor_msgs/msg/TurnAdvisory
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 302
+    message_count: 303
   - topic_metadata:
       name: /air_data
       type: oei_advisor_msgs/msg/AirData
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 5992
+    message_count: 5999
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -116,7 +116,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 301
+    message_count: 302
   - topic_metadata:
       name: /engine_state
       type: oei_advisor_msgs/msg/EngineState
@@ -138,7 +138,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 5991
+    message_count: 5999
   - topic_metadata:
       name: /sim/control_surfaces
       type: oei_advisor_msgs/msg/ControlSurfaces
@@ -160,7 +160,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 5991
+    message_count: 5999
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -168,9 +168,13 @@ rosbag2_bagfile_information:
   files:
   - path: cruise_failure_10kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797211832836801052
+      nanoseconds_since_epoch: 1797222609958596945
     duration:
-      nanoseconds: 299549999952
-    message_count: 19182
-  custom_data: {}
+      nanoseconds: 299899999857
+    message_count: 19208
+  custom_data:
+    lost_samples: '0'
+    out_of_order_samples: '0'
+    lost_samples_by_topic: ''
+    dropped_before_clock: '7'
   ros_distro: jazzy

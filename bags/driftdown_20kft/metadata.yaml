@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 239500000000
+    nanoseconds: 239899999857
   starting_time:
-    nanoseconds_since_epoch: 1797211907614233494
-  message_count: 15339
+    nanoseconds_since_epoch: 1797222677292408943
+  message_count: 15369
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -28,7 +28,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 242
+    message_count: 243
   - topic_metadata:
       name: /advisor/trim
       type: oei_advisor_msgs/msg/TrimAdvisory
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 242
+    message_count: 243
   - topic_metadata:
       name: /advisor/turn
       type: oei_advisor_msgs/msg/TurnAdvisory
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 242
+    message_count: 243
   - topic_metadata:
       name: /air_data
       type: oei_advisor_msgs/msg/AirData
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 4791
+    message_count: 4799
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -116,7 +116,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 241
+    message_count: 243
   - topic_metadata:
       name: /engine_state
       type: oei_advisor_msgs/msg/EngineState
@@ -138,7 +138,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 4791
+    message_count: 4799
   - topic_metadata:
       name: /sim/control_surfaces
       type: oei_advisor_msgs/msg/ControlSurfaces
@@ -160,7 +160,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 4790
+    message_count: 4799
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -168,9 +168,13 @@ rosbag2_bagfile_information:
   files:
   - path: driftdown_20kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797211907614233494
+      nanoseconds_since_epoch: 1797222677292408943
     duration:
-      nanoseconds: 239500000000
-    message_count: 15339
-  custom_data: {}
+      nanoseconds: 239899999857
+    message_count: 15369
+  custom_data:
+    lost_samples: '0'
+    out_of_order_samples: '0'
+    lost_samples_by_topic: ''
+    dropped_before_clock: '7'
   ros_distro: jazzy

@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 699450000048
+    nanoseconds: 699899999857
   starting_time:
-    nanoseconds_since_epoch: 1797211970576321125
-  message_count: 44780
+    nanoseconds_since_epoch: 1797222732045418501
+  message_count: 44805
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -28,7 +28,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 704
+    message_count: 702
   - topic_metadata:
       name: /advisor/trim
       type: oei_advisor_msgs/msg/TrimAdvisory
@@ -74,28 +74,6 @@ rosbag2_bagfile_information:
       type_description_hash: ''
     message_count: 702
   - topic_metadata:
-      name: /air_data
-      type: oei_advisor_msgs/msg/AirData
-      serialization_format: cdr
-      offered_qos_profiles:
-      - history: keep_last
-        depth: 0
-        reliability: reliable
-        durability: volatile
-        deadline:
-          sec: 9223372036
-          nsec: 854775807
-        lifespan:
-          sec: 9223372036
-          nsec: 854775807
-        liveliness: automatic
-        liveliness_lease_duration:
-          sec: 9223372036
-          nsec: 854775807
-        avoid_ros_namespace_conventions: false
-      type_description_hash: ''
-    message_count: 13991
-  - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
       serialization_format: cdr
@@ -116,7 +94,29 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 701
+    message_count: 702
+  - topic_metadata:
+      name: /air_data
+      type: oei_advisor_msgs/msg/AirData
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 13999
   - topic_metadata:
       name: /engine_state
       type: oei_advisor_msgs/msg/EngineState
@@ -138,7 +138,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 13990
+    message_count: 13999
   - topic_metadata:
       name: /sim/control_surfaces
       type: oei_advisor_msgs/msg/ControlSurfaces
@@ -160,7 +160,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 13990
+    message_count: 13999
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -168,9 +168,13 @@ rosbag2_bagfile_information:
   files:
   - path: oei_loiter_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797211970576321125
+      nanoseconds_since_epoch: 1797222732045418501
     duration:
-      nanoseconds: 699450000048
-    message_count: 44780
-  custom_data: {}
+      nanoseconds: 699899999857
+    message_count: 44805
+  custom_data:
+    lost_samples: '0'
+    out_of_order_samples: '0'
+    lost_samples_by_topic: ''
+    dropped_before_clock: '8'
   ros_distro: jazzy
