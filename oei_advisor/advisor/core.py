@@ -169,6 +169,7 @@ class Advisor:
         self._assessment: EngineAssessment | None = None
         self._engine_memory: dict[int, EngineMemory] = {}
         self._solutions: OrderedDict[tuple, ConditionSolution] = OrderedDict()
+        self._perf_solutions: OrderedDict[tuple, ConditionSolution] = OrderedDict()
         self._checked: dict[int, tuple[object, list[str]]] = {}
         self._diagnostics_memo: tuple[tuple, tuple[DiagnosticEntry, ...]] | None = None
         self._cache: OrderedDict[tuple, tuple[PointAnalysis, PointAnalysis | None]] = \
@@ -255,13 +256,22 @@ class Advisor:
         if check_airspeed(tas, float(stall_tas_mps(self.model, air.pressure_altitude_m,
                                                    state.gross_mass_kg))):
             return
-        lf = self.model.level_flight(air.mach, air.pressure_altitude_m, state.gross_mass_kg,
-                                     assessment.engine_out, atm=atm)
+        # the model's level-flight burn here: read off the condition's solution (the one the
+        # advisories use), or solved at this point when the Mach is off its grid
+        # (its own cache: which samples reach the estimator differs between a node and a
+        # replay, and must not decide which solution the advisories reuse)
+        sol = self._solution(air, state, assessment.engine_out, self._usable_fuel(state),
+                             self._perf_solutions)
+        modelled = sol.values_at(air.mach, ("fuel_flow_kgps", "drag_n"))
+        if modelled is None:
+            lf = self.model.level_flight(air.mach, air.pressure_altitude_m,
+                                         state.gross_mass_kg, assessment.engine_out, atm=atm)
+            modelled = [float(lf.fuel_flow_kgps), float(lf.drag_n)]
         # the air-data stamp times the sample: an engine_state that arrives with no newer
         # air_data brings no new (Mach, altitude) information and must not count as steady
         self.perf.update(FuelSample(
-            air.stamp_s, state.total_fuel_flow_kgps, float(lf.fuel_flow_kgps), tas,
-            air.vertical_speed_mps, air.roll_rad, state.gross_mass_kg, float(lf.drag_n)))
+            air.stamp_s, state.total_fuel_flow_kgps, modelled[0], tas,
+            air.vertical_speed_mps, air.roll_rad, state.gross_mass_kg, modelled[1]))
 
     # -- advisories ------------------------------------------------------------------------
     def compute(self, now_s: float, clock_problem: str = "",
@@ -398,7 +408,7 @@ class Advisor:
         return self.config.bank_toward_live_engine_rad
 
     def _solution(self, air: AirDataInput, eng: EngineStateInput, engine_out: EngineOut,
-                  usable: float) -> ConditionSolution:
+                  usable: float, cache: OrderedDict | None = None) -> ConditionSolution:
         """The flight condition's solution, solved once and kept while the condition holds.
         Quantised so that reusing it changes no prediction by more than ~0.05 % (5 m, 5 kg).
         The perf factor is not in the key: it scales every fuel flow alike, so the optima do
@@ -406,16 +416,17 @@ class Advisor:
         cfg = self.config
         key = (engine_out, round(air.pressure_altitude_m / 5.0), round(eng.gross_mass_kg / 5.0),
                round(usable / 5.0), round(cfg.turn_bank_rad, 4), cfg.bank_toward_live_engine_rad)
-        hit = self._solutions.get(key)
+        cache = self._solutions if cache is None else cache
+        hit = cache.get(key)
         if hit is not None:
-            self._solutions.move_to_end(key)
+            cache.move_to_end(key)
             return hit
         sol = solve(self.model, FlightCondition(
             air.pressure_altitude_m, eng.gross_mass_kg, engine_out, usable,
             self._policy_bank(), cfg.turn_bank_rad))
-        self._solutions[key] = sol
-        if len(self._solutions) > self.cache_size:
-            self._solutions.popitem(last=False)
+        cache[key] = sol
+        if len(cache) > self.cache_size:
+            cache.popitem(last=False)
         return sol
 
     def _analysis(self, air: AirDataInput, eng: EngineStateInput,

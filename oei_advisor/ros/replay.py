@@ -15,8 +15,6 @@ from dataclasses import dataclass, field
 
 from oei_advisor_msgs.msg import (
     AdvisoryStatus,
-    AirData,
-    EngineState,
     SpeedAdvisory,
     TrimAdvisory,
     TurnAdvisory,
@@ -32,6 +30,7 @@ from oei_advisor.ros.conversions import (
     engine_state_from_msg,
     stamp_to_s,
 )
+from oei_advisor.ros.fast_decode import decode
 
 INVALID = AdvisoryStatus.INVALID
 # (field, absolute tolerance, relative tolerance); NaN must match NaN
@@ -174,10 +173,10 @@ def _by_stamp(bag: Bag, topic: str, cls: type) -> dict[int, list]:
 def _recording(bag: Bag, ns: str) -> _Recording:
     air, eng = _Feed(), _Feed()
     for m in bag.topic_messages(f"{ns}/air_data"):
-        a = air_data_from_msg(deserialize_message(m.data, AirData))
+        a = air_data_from_msg(decode(m.data, "oei_advisor_msgs/msg/AirData"))
         air.samples.append((m.log_time_ns, a.stamp_s, a))
     for m in bag.topic_messages(f"{ns}/engine_state"):
-        e = engine_state_from_msg(deserialize_message(m.data, EngineState))
+        e = engine_state_from_msg(decode(m.data, "oei_advisor_msgs/msg/EngineState"))
         eng.samples.append((m.log_time_ns, e.stamp_s, e))
     speeds = [deserialize_message(m.data, SpeedAdvisory)
               for m in bag.topic_messages(f"{ns}/advisor/speed")]
