@@ -32,7 +32,7 @@ ROSDEP_KEYS = {
 # no rosdep key exists for these (issue 12: the "-pip" keys we had declared were invented):
 # they must be pinned in requirements.lock and named in the README as pip-only
 PIP_ONLY = {"jsbsim": "jsbsim", "mcap": "mcap", "mcap_ros2": "mcap-ros2-support",
-            "zstandard": "zstandard"}
+            "zstandard": "zstandard", "rosbags": "rosbags"}
 
 
 def _imports(package_dir: Path) -> set[str]:
