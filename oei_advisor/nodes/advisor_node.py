@@ -13,6 +13,7 @@ advisories go out instead of silence.
 
 from __future__ import annotations
 
+import gc
 import math
 import sys
 from typing import Any
@@ -136,6 +137,11 @@ class AdvisorNode(Node):
         self.watchdog = self.create_timer(WATCHDOG_PERIOD_S, self._watchdog, clock=self._steady)
         self._last_diagnostics: tuple | None = None
         self._last_diag_steady_s = -1e9
+        # the start-up objects (aircraft data, tables, rclpy's own) never become garbage:
+        # frozen, the collector stops re-scanning them, and its pauses shrink from
+        # milliseconds to tens of microseconds (the latency tail, `make bench`)
+        gc.collect()
+        gc.freeze()
         self.get_logger().info(
             f"OEI advisor up: {self.advisor.aircraft.name}, model '{variant}', objective "
             f"{self.get_parameter('objective').value}")

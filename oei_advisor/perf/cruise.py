@@ -180,13 +180,17 @@ def usable_speed_range(envelope: SpeedEnvelope, model: PerformanceModel) -> tupl
     return lo, hi
 
 
-def _breguet_on_grid(sol: ConditionSolution, schedule: Schedule) -> CruiseResult:
+def _breguet_on_grid(sol: ConditionSolution, schedule: Schedule
+                     ) -> tuple[CruiseResult, np.ndarray]:
     """Eq. 17/18 on the solution's Mach grid from its initial- and mid-mass rows (the other
     schedules fly other conditions along the cruise: they are solved by :func:`breguet`).
     Kept on the solution: both optima read the same arrays."""
     memo = sol.__dict__.setdefault("_breguet", {})
     if schedule not in memo:
-        memo[schedule] = _breguet_arrays(sol, schedule)
+        res = _breguet_arrays(sol, schedule)
+        stacked = np.stack(np.broadcast_arrays(res.tas_mps, res.range_m, res.endurance_s,
+                                               res.specific_range_mpkg, res.fuel_flow_kgps))
+        memo[schedule] = (res, stacked)
     return memo[schedule]
 
 
@@ -228,7 +232,7 @@ def optimum_of(sol: ConditionSolution, objective: Objective, envelope: SpeedEnve
     if not np.isfinite(lo):
         nan = float("nan")
         return Optimum(objective, nan, nan, nan, nan, nan, nan, False, "")
-    res = _breguet_on_grid(sol, schedule)
+    res, stacked = _breguet_on_grid(sol, schedule)
     # With no fuel to burn (mass_final = mass_initial) range and endurance are zero at every
     # speed; the optimum is then the limit of a vanishing burn: the best instantaneous specific
     # range (Eq. 33) or specific endurance (Eq. 35), not the lowest speed of a flat zero.
@@ -243,16 +247,14 @@ def optimum_of(sol: ConditionSolution, objective: Objective, envelope: SpeedEnve
     i0 = max(math.ceil((lo - grid[0]) / step - 1e-9), 0)          # first grid point >= lo
     i1 = min(math.floor((hi - grid[0]) / step + 1e-9), grid.size - 1)
     window = values[i0:i1 + 1]
-    if window.size == 0 or np.isnan(window).all():
+    i = i0 + int(np.argmax(window)) if window.size else -1
+    if i >= 0 and math.isnan(values[i]):             # argmax stops at a NaN: skip them
+        i = -1 if np.isnan(window).all() else i0 + int(np.nanargmax(window))
+    if i < 0:
         i = int(min(max(round((0.5 * (lo + hi) - grid[0]) / step), 1), grid.size - 2))
-    else:
-        i = i0 + int(np.nanargmax(window))
     mach = min(max(_parabolic_vertex(grid, values, i), lo), hi)
     j, w = quadratic_weights(grid, mach)
-    stack = np.stack((res.tas_mps[j - 1:j + 2], res.range_m[j - 1:j + 2],
-                      res.endurance_s[j - 1:j + 2], res.specific_range_mpkg[j - 1:j + 2],
-                      res.fuel_flow_kgps[j - 1:j + 2]))
-    tas, rng, end, sr, ff = (stack @ w).tolist()
+    tas, rng, end, sr, ff = (stacked[:, j - 1:j + 2] @ w).tolist()
     tol = 2e-3
     limited = "low" if mach - lo < tol else ("high" if hi - mach < tol else "")
     return Optimum(objective, mach, tas, rng / perf_factor, end / perf_factor,

@@ -24,6 +24,7 @@ import functools
 import math
 from dataclasses import dataclass, fields
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
@@ -41,6 +42,20 @@ CEILING_SEARCH_M = (0.0, 13_000.0)
 CEILING_LEVEL_STEP_M = 250.0      # a parabola through three levels finds the crossing within
                                    # 1 m of a 0.1 m brute force (1,000 m levels: up to 20 m off)
 CEILING_MACH_POINTS = 24
+
+
+class PointState(NamedTuple):
+    """Level flight at one speed, the few figures a turn needs (floats)."""
+
+    mach: float
+    tas_mps: float
+    dynamic_pressure_pa: float
+    weight_n: float
+    drag_n: float
+    operative_engines: int
+
+
+POINT_FIELDS = ("mach", "tas_mps", "dynamic_pressure_pa", "weight_n", "drag_n")
 
 
 @dataclass(frozen=True)
@@ -236,6 +251,14 @@ class ConditionSolution:
         if "mach" in names:
             out[names.index("mach")] = float(mach)      # exact, not an interpolation of it
         return out
+
+    def point_at(self, mach: float) -> PointState | LevelFlight:
+        """The figures of :class:`PointState` at one Mach, read off the grid (a LevelFlight
+        off its ends)."""
+        values = self.values_at(mach, POINT_FIELDS)
+        if values is None:
+            return self.level_at(mach)
+        return PointState(*values, self.cruise.operative_engines)
 
     def level_at(self, mach: float) -> LevelFlight:
         """Level flight at one Mach (initial mass, the bank policy): interpolated off the grid

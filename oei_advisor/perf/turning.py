@@ -15,7 +15,7 @@ from oei_advisor.aircraft.loader import Aerodynamics as AeroData
 from oei_advisor.perf.atmosphere import G0_MPS2, isa
 from oei_advisor.perf.envelope import vmca_from_excess
 from oei_advisor.perf.model import EngineOut, LevelFlight, PerformanceModel
-from oei_advisor.perf.solution import ConditionSolution, FlightCondition, solve
+from oei_advisor.perf.solution import ConditionSolution, FlightCondition, PointState, solve
 from oei_advisor.perf.trim import thrust_yawing_moment_nm
 
 MAX_BANK_SEARCH_RAD = np.radians(60.0)
@@ -107,9 +107,10 @@ def coordinated_turn_controls(model: PerformanceModel, mach: float, altitude_m: 
     return turn_controls(model, lf, engine_out, bank_rad)
 
 
-def turn_controls(model: PerformanceModel, lf: LevelFlight, engine_out: EngineOut,
+def turn_controls(model: PerformanceModel, lf: LevelFlight | PointState, engine_out: EngineOut,
                   bank_rad: ArrayLike) -> TurnControls:
-    """Eq. 51 at the speed of ``lf`` (straight level flight there, scalars), for each bank."""
+    """Eq. 51 at the speed of ``lf`` (straight level flight there, scalars: a LevelFlight or
+    its :class:`~oei_advisor.perf.solution.PointState`), for each bank."""
     a = model.aircraft.aero
     phi = np.atleast_1d(np.asarray(bank_rad, dtype=float))
     mach = float(lf.mach)
@@ -213,11 +214,14 @@ def _side(sol: ConditionSolution, ctrl: TurnControls, part: slice, side: TurnSid
                        max_bank, lim.rudder_rad - abs(rudder))
 
 
+@functools.lru_cache(maxsize=16)
 def _bank_sweep(bank_mag: float) -> np.ndarray:
     """[left: set bank, sweep 0..60°; right: the same], one batch for Eq. 51."""
     sweep = np.linspace(0.0, MAX_BANK_SEARCH_RAD, BANK_SWEEP_POINTS)
     one = np.concatenate([[bank_mag], sweep])
-    return np.concatenate([-one, one])
+    out = np.concatenate([-one, one])
+    out.setflags(write=False)
+    return out
 
 
 def turn_margins_of(sol: ConditionSolution, mach: float) -> TurnMargins:
@@ -226,7 +230,7 @@ def turn_margins_of(sol: ConditionSolution, mach: float) -> TurnMargins:
     bank and the largest bank allowed, read off the solution."""
     c = sol.condition
     bank_mag = abs(c.turn_bank_rad)
-    lf = sol.level_at(mach)
+    lf = sol.point_at(mach)
     banked = (0.0, 0.0) if c.engine_out is EngineOut.NONE else sol.banked_at(mach)
     ctrl = turn_controls(sol.model, lf, c.engine_out, _bank_sweep(bank_mag))
     n = BANK_SWEEP_POINTS + 1
