@@ -158,6 +158,7 @@ class PerformanceModel:
         load_factor: ArrayLike = 1.0,
         live_thrust_n: ArrayLike | None = None,
         zero_sideslip: bool = False,
+        windmill_cd: np.ndarray | None = None,
     ) -> Forces:
         """The force and moment balance of steady level flight, without the fuel flow
         (Eq. 13, 6, 20-22, 27): what the envelope, Vmca and the ceiling need."""
@@ -177,12 +178,13 @@ class PerformanceModel:
             drag = drag_clean if drag_clean.shape == zeros.shape else drag_clean + zeros
         else:
             lat = self._oei_lateral(m, q, weight, drag_clean, engine_out, bank_rad,
-                                    live_thrust_n, zero_sideslip)
+                                    live_thrust_n, zero_sideslip, windmill_cd)
             drag = drag_clean + lat.drag_windmill_n + lat.drag_controls_n
         return Forces(m, q, weight, cl, cd_clean, drag_clean, lat, drag)
 
     def control_demand(self, mach: np.ndarray, atm: Atmosphere, mass_kg: float,
-                       engine_out: EngineOut, bank_rad: np.ndarray, live_thrust_n: np.ndarray
+                       engine_out: EngineOut, bank_rad: np.ndarray, live_thrust_n: np.ndarray,
+                       windmill_cd: np.ndarray | None = None
                        ) -> tuple[np.ndarray, np.ndarray]:
         """Rudder and aileron (rad) of the Eq. 20 trim with the live engine's thrust given
         (Eq. 22), rows of ``bank_rad`` (NaN: zero sideslip) against the Mach grid: what Vmca is
@@ -192,7 +194,9 @@ class PerformanceModel:
         w = (mass_kg * G0_MPS2) / qs
         affine = self._lateral_affine(w, engine_out, np.asarray(bank_rad), False)
         k = engine_out.dead_side_sign * self.engine_arm_m / self.span_m
-        u = k * (live_thrust_n + qs * self.aero.windmilling_drag_coefficient(m)) / qs
+        if windmill_cd is None:
+            windmill_cd = self.aero.windmilling_drag_coefficient(m)
+        u = k * (live_thrust_n / qs + windmill_cd)
         (_, pa, pr, _), (_, sa, sr, _) = affine.per_w, affine.slope
         rudder, aileron = pr * w + sr * u, pa * w + sa * u
         if affine.const is not None:
@@ -254,7 +258,8 @@ class PerformanceModel:
 
     def _oei_lateral(self, m: np.ndarray, q: np.ndarray, weight: np.ndarray,
                      drag_clean: np.ndarray, engine_out: EngineOut, bank_rad: ArrayLike | None,
-                     live_thrust_n: ArrayLike | None, zero_sideslip: bool) -> _Lateral:
+                     live_thrust_n: ArrayLike | None, zero_sideslip: bool,
+                     windmill_cd: np.ndarray | None = None) -> _Lateral:
         """One engine out: windmilling drag (Eq. 21), the thrust yawing moment (Eq. 22), the
         lateral trim (Eq. 20) and the control drag (Eq. 2, 3, 27), solved together in closed
         form.
@@ -268,7 +273,9 @@ class PerformanceModel:
         NaN where no trim exists (the control drag would outgrow any thrust)."""
         s = self.wing_area_m2
         qs = q * s
-        drag_wm_physical = qs * self.aero.windmilling_drag_coefficient(m)   # Eq. 21
+        if windmill_cd is None:
+            windmill_cd = self.aero.windmilling_drag_coefficient(m)
+        drag_wm_physical = qs * windmill_cd                                  # Eq. 21
         qsb = qs * self.span_m
         w = weight / qs
         affine = self._lateral_affine(w, engine_out, bank_rad, zero_sideslip)

@@ -119,6 +119,16 @@ class ConditionSolution:
         self.policy_bank = _policy_bank(model, c)
 
     # -- the solved parts -------------------------------------------------------------------
+    @property
+    def _windmill_cd(self) -> np.ndarray:
+        """Eq. 21 on the control grid (Mach only: kept per model and grid)."""
+        memo = self.model.__dict__.setdefault("_windmill_on_grid", {})
+        key = id(self.control_mach)
+        hit = memo.get(key)
+        if hit is None:
+            hit = memo[key] = self.model.aero.windmilling_drag_coefficient(self.control_mach)
+        return hit
+
     @cached_property
     def _thrust_one_engine(self) -> np.ndarray:
         """Thrust available from one engine at the engine state's rating, on the control grid
@@ -140,7 +150,8 @@ class ConditionSolution:
         else:
             masses, banks = np.array([[c.mass_kg], [mid]]), None
         return self.model.forces(self.mach[None, :], self.atm, masses, c.engine_out,
-                                 bank_rad=banks)
+                                 bank_rad=banks, windmill_cd=self._windmill_cd[
+                                     self._cruise_slice] if self.oei else None)
 
     @cached_property
     def cruise(self) -> LevelFlight:
@@ -184,7 +195,8 @@ class ConditionSolution:
         phi = abs(c.turn_bank_rad)
         banks = np.array([[self.policy_bank], [-phi], [phi]])
         rudder, aileron = model.control_demand(self.control_mach, self.atm, c.mass_kg,
-                                               c.engine_out, banks, self._thrust_one_engine)
+                                               c.engine_out, banks, self._thrust_one_engine,
+                                               self._windmill_cd)
         lim = model.aircraft.limits
         return np.maximum(np.abs(rudder) * (1.0 / lim.rudder_rad),
                           np.abs(aileron) * (1.0 / lim.aileron_rad)) - 1.0

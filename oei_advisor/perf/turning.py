@@ -16,7 +16,6 @@ from oei_advisor.perf.atmosphere import G0_MPS2, isa
 from oei_advisor.perf.envelope import vmca_from_excess
 from oei_advisor.perf.model import EngineOut, LevelFlight, PerformanceModel
 from oei_advisor.perf.solution import ConditionSolution, FlightCondition, PointState, solve
-from oei_advisor.perf.trim import thrust_yawing_moment_nm
 
 MAX_BANK_SEARCH_RAD = np.radians(60.0)
 
@@ -110,40 +109,59 @@ def coordinated_turn_controls(model: PerformanceModel, mach: float, altitude_m: 
 def turn_controls(model: PerformanceModel, lf: LevelFlight | PointState, engine_out: EngineOut,
                   bank_rad: ArrayLike) -> TurnControls:
     """Eq. 51 at the speed of ``lf`` (straight level flight there, scalars: a LevelFlight or
-    its :class:`~oei_advisor.perf.solution.PointState`), for each bank."""
+    its :class:`~oei_advisor.perf.solution.PointState`), for each bank.
+
+    Every right-hand side of Eq. 51 is a combination, with coefficients that depend on the
+    speed and weight, of six functions of the bank alone: 1, n = 1/cos φ, sin φ tan φ (q̂),
+    sin φ (r̂), n sin φ (the CL-dependent Clr term) and n² (the turn's induced drag, which the
+    live engine meets: the yawing moment). So the solution for all banks is one product
+    (Eq. 51 inverse) x (5 x 6 coefficients) x (6 x banks basis)."""
     a = model.aircraft.aero
     phi = np.atleast_1d(np.asarray(bank_rad, dtype=float))
+    basis = _bank_basis(phi.tobytes()) if phi.size > 8 else _basis(phi)
     mach = float(lf.mach)
     q = float(lf.dynamic_pressure_pa)
     v = float(lf.tas_mps)
     s, b = model.wing_area_m2, model.span_m
     c_bar = model.aircraft.geometry.wing.mean_aerodynamic_chord_m
     cw = float(lf.weight_n) / (q * s)
-    n = 1.0 / np.cos(phi)
-    cl_turn = cw * n
-    r_gx = G0_MPS2 * c_bar / (2 * v**2)
-    r_gy = G0_MPS2 * b / (2 * v**2)
-    sin_phi = np.sin(phi)
-    q_hat = r_gx * sin_phi * np.tan(phi)
-    r_hat = r_gy * sin_phi
-    # live-engine thrust = turn drag (the 1 g drag plus the extra induced drag of n > 1)
-    drag = float(lf.drag_n) + a.k_induced_clean * q * s * (cl_turn**2 - cw**2)
+    r_gx = G0_MPS2 * c_bar / (2 * v * v)
+    r_gy = G0_MPS2 * b / (2 * v * v)
+    # live-engine thrust = turn drag: the 1 g drag plus K q S cw² (n² - 1)
+    induced = a.k_induced_clean * q * s * cw * cw
+    n_live = max(int(lf.operative_engines), 1)
     wm = q * s * float(model.aero.windmilling_drag_coefficient(mach)) if engine_out is not \
         EngineOut.NONE else 0.0
-    live = drag / max(lf.operative_engines, 1)
-    yaw = thrust_yawing_moment_nm(live, wm, model.engine_arm_m, engine_out.dead_side_sign)
-    cn_t = yaw / (q * s * b)
-    clr = a.cl_r_per_rad_at_cl0 + a.cl_r_per_rad_per_cl * cl_turn
-    rhs = np.stack([
-        cl_turn - a.cl0 - a.cl_q_per_rad * q_hat,
-        -a.cy_r_per_rad * r_hat,
-        -clr * r_hat,
-        -a.cm0 - a.cm_q_per_rad * q_hat,
-        -cn_t - a.cn_r_per_rad * r_hat,
-    ], axis=-1)
-    x = rhs @ _turn_inverse(a).T
-    return TurnControls(phi, x[:, 0], x[:, 1], x[:, 2], x[:, 3], x[:, 4],
-                        np.broadcast_to(yaw, phi.shape))
+    yaw_per_n = engine_out.dead_side_sign * model.engine_arm_m      # N per N of (live + wm)
+    yaw0 = yaw_per_n * ((float(lf.drag_n) - induced) / n_live + wm)
+    yaw2 = yaw_per_n * induced / n_live
+    qsb = q * s * b
+    #            1                      n    sinφ tanφ           sinφ                  n sinφ
+    coefficients = np.array([
+        [-a.cl0, cw, -a.cl_q_per_rad * r_gx, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, -a.cy_r_per_rad * r_gy, 0.0, 0.0],
+        [0.0, 0.0, 0.0, -a.cl_r_per_rad_at_cl0 * r_gy, -a.cl_r_per_rad_per_cl * cw * r_gy, 0.0],
+        [-a.cm0, 0.0, -a.cm_q_per_rad * r_gx, 0.0, 0.0, 0.0],
+        [-yaw0 / qsb, 0.0, 0.0, -a.cn_r_per_rad * r_gy, 0.0, -yaw2 / qsb],
+    ])
+    x = (_turn_inverse(a) @ coefficients) @ basis
+    yaw = yaw0 + yaw2 * basis[5]
+    return TurnControls(phi, x[0], x[1], x[2], x[3], x[4], yaw)
+
+
+def _basis(phi: np.ndarray) -> np.ndarray:
+    """[1, n, sin φ tan φ, sin φ, n sin φ, n²] at each bank (rows)."""
+    n = 1.0 / np.cos(phi)
+    sin = np.sin(phi)
+    return np.stack([np.ones_like(phi), n, sin * np.tan(phi), sin, n * sin, n * n])
+
+
+@functools.lru_cache(maxsize=16)
+def _bank_basis(phi_bytes: bytes) -> np.ndarray:
+    """:func:`_basis` of a bank sweep, kept (the advisor asks for the same sweep each time)."""
+    out = _basis(np.frombuffer(phi_bytes, dtype=float))
+    out.setflags(write=False)
+    return out
 
 
 @functools.lru_cache(maxsize=8)
@@ -186,17 +204,16 @@ class TurnMargins:
 BANK_SWEEP_POINTS = 61
 
 
-def _side(sol: ConditionSolution, ctrl: TurnControls, part: slice, side: TurnSide,
-          bank_mag: float, banked_rudder_rad: float, qsb: float) -> SideMargins:
-    """One side's margins from its ``part`` of the batched turn controls: the set bank
-    first, then the bank sweep."""
+def _side(sol: ConditionSolution, ctrl: TurnControls, within: np.ndarray, part: slice,
+          side: TurnSide, bank_mag: float, banked_rudder_rad: float, qsb: float
+          ) -> SideMargins:
+    """One side's margins from its ``part`` of the batched turn controls (the set bank first,
+    then the bank sweep); ``within``: every control inside its limit, per bank."""
     model, c = sol.model, sol.condition
     lim = model.aircraft.limits
     bank = (-1.0 if side is TurnSide.LEFT else 1.0) * bank_mag
     sweep = slice(part.start + 1, part.stop)
-    ok = (np.abs(ctrl.rudder_rad[sweep]) <= lim.rudder_rad) & \
-        (np.abs(ctrl.aileron_rad[sweep]) <= lim.aileron_rad) & \
-        (np.abs(ctrl.elevator_rad[sweep]) <= lim.elevator_rad)
+    ok = within[sweep]
     max_bank = float(np.abs(ctrl.bank_rad[sweep][ok]).max()) if ok[0] else 0.0
     ctrl_first = part.start
     if c.engine_out is EngineOut.NONE:
@@ -235,8 +252,13 @@ def turn_margins_of(sol: ConditionSolution, mach: float) -> TurnMargins:
     ctrl = turn_controls(sol.model, lf, c.engine_out, _bank_sweep(bank_mag))
     n = BANK_SWEEP_POINTS + 1
     qsb = float(lf.dynamic_pressure_pa) * sol.model.wing_area_m2 * sol.model.span_m
-    left = _side(sol, ctrl, slice(0, n), TurnSide.LEFT, bank_mag, banked[0], qsb)
-    right = _side(sol, ctrl, slice(n, 2 * n), TurnSide.RIGHT, bank_mag, banked[1], qsb)
+    lim = sol.model.aircraft.limits
+    within = (np.abs(ctrl.rudder_rad) <= lim.rudder_rad) & \
+        (np.abs(ctrl.aileron_rad) <= lim.aileron_rad) & \
+        (np.abs(ctrl.elevator_rad) <= lim.elevator_rad)
+    left = _side(sol, ctrl, within, slice(0, n), TurnSide.LEFT, bank_mag, banked[0], qsb)
+    right = _side(sol, ctrl, within, slice(n, 2 * n), TurnSide.RIGHT, bank_mag, banked[1],
+                  qsb)
     return TurnMargins(c.engine_out, mach * sol.speed_of_sound_mps, bank_mag, left, right)
 
 
