@@ -95,6 +95,11 @@ def assess_engines(state: EngineStateInput, engine_count: int = 2,
         problems.append(f"engine sides {sides} are not one left and one right")
     operative: list[bool] = []
     for e in state.engines:
+        if e.running and e.n1_fraction >= N1_RUNNING_MIN and \
+                e.fuel_flow_kgps >= FUEL_FLOW_RUNNING_MIN_KGPS and \
+                math.isfinite(e.n1_fraction) and math.isfinite(e.fuel_flow_kgps):
+            operative.append(True)              # the common case: running, and it shows
+            continue
         name = _name(e.index, e.side)
         if not (math.isfinite(e.n1_fraction) and math.isfinite(e.fuel_flow_kgps)):
             problems.append(f"{name}: N1 or fuel flow is not a number")
