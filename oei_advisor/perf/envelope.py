@@ -118,9 +118,6 @@ def vmca_from_excess(control_mach: np.ndarray, excess: np.ndarray,
     return float((m0 + (m1 - m0) * e0 / (e0 - e1)) * speed_of_sound_mps)
 
 
-VMCA_ROW = {None: 0, "left": 1, "right": 2}
-
-
 def vmca_lateral_tas_mps(model: PerformanceModel, altitude_m: float, mass_kg: float,
                          engine_out: EngineOut = EngineOut.RIGHT,
                          bank_rad: float | None = None) -> float:
