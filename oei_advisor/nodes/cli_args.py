@@ -56,8 +56,16 @@ def run_node(prog: str, argv: list[str], make: Callable[[], Any],
         spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except (*errors, ParameterException) as exc:
-        return one_line(prog, exc)
+    except Exception as exc:
+        if node is not None and not rclpy.ok():
+            # raised by a callback that the shutdown (SIGINT/SIGTERM) cut short, e.g. a
+            # publish on a context being torn down: the shutdown's doing, not a failure
+            print(f"{prog}: a callback was cut short by the shutdown: "
+                  f"{type(exc).__name__}: {' '.join(str(exc).split())}", file=sys.stderr)
+            return 0
+        if isinstance(exc, (*errors, ParameterException)):
+            return one_line(prog, exc)
+        raise
     finally:
         if node is not None:
             node.destroy_node()
