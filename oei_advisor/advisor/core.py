@@ -472,14 +472,14 @@ class Advisor:
         sol = point.solution
         assert sol is not None
         if altitude_m == sol.condition.altitude_m:
-            memo = sol.__dict__.setdefault("_trim_by_mach", OrderedDict())
+            memo = sol.memo("trim_by_mach")
             trim = memo.get(mach)
             if trim is None:
+                if len(memo) >= 16:
+                    memo.pop(next(iter(memo)))      # the oldest Mach read
                 trim = memo[mach] = trim_of(sol, mach)
-                if len(memo) > 16:
-                    memo.popitem(last=False)
             return trim
-        memo = sol.__dict__.setdefault("_trim_elsewhere", {})
+        memo = sol.memo("trim_elsewhere")
         key = (mach, altitude_m)
         if key not in memo:
             memo[key] = trim_state(self.model, self.model.level_flight(

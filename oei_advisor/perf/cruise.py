@@ -185,7 +185,7 @@ def _breguet_on_grid(sol: ConditionSolution, schedule: Schedule
     """Eq. 17/18 on the solution's Mach grid from its initial- and mid-mass rows (the other
     schedules fly other conditions along the cruise: they are solved by :func:`breguet`).
     Kept on the solution: both optima read the same arrays."""
-    memo = sol.__dict__.setdefault("_breguet", {})
+    memo = sol.memo("breguet")
     if schedule not in memo:
         res = _breguet_arrays(sol, schedule)
         stacked = np.stack(np.broadcast_arrays(res.tas_mps, res.range_m, res.endurance_s,

@@ -130,6 +130,9 @@ class PerformanceModel:
         self._control_weights = self.aero.control_drag_weights()
         self._lateral_templates: dict[tuple, AffineLateralTrim] = {}
         self._quadratic_templates: dict[int, tuple] = {}
+        # figures solved once per model and kept (oei_advisor.perf.solution: the altitude
+        # capability, the windmilling drag on the fixed grids)
+        self.caches: dict[str, dict] = {}
 
     @property
     def name(self) -> str:
@@ -287,26 +290,22 @@ class PerformanceModel:
             return _Lateral(drag_wm_physical if self.variant.windmilling_drag else
                             np.zeros_like(q), np.zeros_like(u), lat.sideslip_rad,
                             lat.aileron_rad, lat.rudder_rad, lat.bank_rad, u * qsb)
+        # ΔCD = c0 + c1 u + c2 u² (Eq. 2, 3, 27 as a quadratic form in the deflections)
         if affine.const is None:
-            # ΔCD = c0 + c1 u + c2 u², the offsets ∝ W/qS: c0 = A0 w², c1 = A1 w (A small)
+            # the offsets ∝ W/qS: c0 = A0 w², c1 = A1 w, with A0, A1, c2 kept per mode
             a0, a1, c2 = self._control_quadratic(affine)
             c0, c1 = a0 * (w * w), a1 * w
         else:
-            w_r, w_a, w_y = self._control_weights
-            (_, pa, pr, py), (_, sa, sr, sy) = affine.per_w, affine.slope
-            ca, cr, cy = affine.const[1:]
-            oa, orr, oy = pa * w + ca, pr * w + cr, py * w + cy
-            c0 = w_r * orr * orr + w_a * oa * oa + w_y * oy * oy
-            c1 = 2.0 * (w_r * orr * sr + w_a * oa * sa + w_y * oy * sy)
-            c2 = w_r * sr * sr + w_a * sa * sa + w_y * sy * sy
-        drag_wm = drag_wm_physical if self.variant.windmilling_drag else 0.0
+            (_, pa, pr, py), (_, ca, cr, cy) = affine.per_w, affine.const
+            c0, c1, c2 = self._quadratic_form((pa * w + ca, pr * w + cr, py * w + cy),
+                                              affine.slope[1:])
+        wm = drag_wm_physical if self.variant.windmilling_drag else np.zeros_like(q)
         qa, qb = qs * c2, qs * c1 - inv_k
-        qc = drag_clean + drag_wm + drag_wm_physical + qs * c0
+        qc = drag_clean + wm + drag_wm_physical + qs * c0
         with np.errstate(invalid="ignore"):
             u = -2.0 * qc / (qb + np.copysign(np.sqrt(qb * qb - 4.0 * qa * qc), qb))
         lat = affine.at(u)
         drag_ctrl = qs * (c0 + (c1 + c2 * u) * u)                               # Eq. 2, 3, 27
-        wm = drag_wm_physical if self.variant.windmilling_drag else np.zeros_like(q)
         return _Lateral(wm, drag_ctrl, lat.sideslip_rad, lat.aileron_rad, lat.rudder_rad,
                         lat.bank_rad, u * qsb)
 
@@ -367,6 +366,14 @@ class PerformanceModel:
             return lateral_trim_affine(a, w_over_qs, bank_rad=bank)
         return lateral_trim_affine(a, w_over_qs, sideslip_rad=0.0)
 
+    def _quadratic_form(self, offset: tuple, slope: tuple) -> tuple:
+        """(c0, c1, c2) of w_r δr² + w_a δa² + w_y CY² for (δa, δr, CY) = offset + slope·u."""
+        w_r, w_a, w_y = self._control_weights
+        (oa, orr, oy), (sa, sr, sy) = offset, slope
+        return (w_r * orr * orr + w_a * oa * oa + w_y * oy * oy,
+                2.0 * (w_r * orr * sr + w_a * oa * sa + w_y * oy * sy),
+                w_r * sr * sr + w_a * sa * sa + w_y * sy * sy)
+
     def _control_quadratic(self, affine: AffineLateralTrim) -> tuple:
         """(A0, A1, c2) of ΔCD = A0 w² + A1 w u + c2 u² for an affine trim without constants,
         kept per coefficient set (they depend on the mode and bank only)."""
@@ -374,11 +381,7 @@ class PerformanceModel:
         hit = self._quadratic_templates.get(key)
         if hit is not None and hit[0] is affine.per_w:
             return hit[1]
-        w_r, w_a, w_y = self._control_weights
-        (_, pa, pr, py), (_, sa, sr, sy) = affine.per_w, affine.slope
-        value = (w_r * pr * pr + w_a * pa * pa + w_y * py * py,
-                 2.0 * (w_r * pr * sr + w_a * pa * sa + w_y * py * sy),
-                 w_r * sr * sr + w_a * sa * sa + w_y * sy * sy)
+        value = self._quadratic_form(affine.per_w[1:], affine.slope[1:])
         if len(self._quadratic_templates) < 256:
             self._quadratic_templates[key] = (affine.per_w, value)
         return value

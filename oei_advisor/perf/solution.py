@@ -82,12 +82,14 @@ class FlightCondition:
 
 def lateral_policy(model: PerformanceModel, condition: FlightCondition) -> dict:
     """level_flight keywords for the condition's bank policy."""
-    bank = condition.bank_toward_live_engine_rad
-    if bank is None or condition.engine_out is EngineOut.NONE:
+    return policy_keywords(_policy_bank(model, condition), condition.engine_out)
+
+
+def policy_keywords(policy_bank: float, engine_out: EngineOut) -> dict:
+    """level_flight keywords for a policy given as one number (see :func:`_policy_bank`)."""
+    if engine_out is EngineOut.NONE:
         return {}
-    if bank <= 0:
-        return {"zero_sideslip": True}
-    return {"bank_rad": condition.engine_out.live_side_sign * bank}
+    return {"zero_sideslip": True} if math.isnan(policy_bank) else {"bank_rad": policy_bank}
 
 
 def quadratic_weights(grid: np.ndarray, x: float) -> tuple[int, np.ndarray]:
@@ -115,14 +117,20 @@ class ConditionSolution:
         grid = _grids(model.variant.sweep_max_mach)
         self.control_mach, self._cruise_slice = grid
         self.mach = self.control_mach[self._cruise_slice]
-        self.policy = lateral_policy(model, c)
         self.policy_bank = _policy_bank(model, c)
+        self.policy = policy_keywords(self.policy_bank, c.engine_out)
+        self._memos: dict[object, dict] = {}
+
+    def memo(self, name: object) -> dict:
+        """A dict of figures that readers derive from this solution, by ``name`` (made once,
+        kept with the solution)."""
+        return self._memos.setdefault(name, {})
 
     # -- the solved parts -------------------------------------------------------------------
     @property
     def _windmill_cd(self) -> np.ndarray:
         """Eq. 21 on the control grid (Mach only: kept per model and grid)."""
-        memo = self.model.__dict__.setdefault("_windmill_on_grid", {})
+        memo = self.model.caches.setdefault("windmill_on_grid", {})
         key = id(self.control_mach)
         hit = memo.get(key)
         if hit is None:
@@ -243,16 +251,11 @@ class ConditionSolution:
         r = (x[i] if x.shape[0] > 1 else x[0]) if x.ndim == 2 else x
         return r if r.shape == self.mach.shape else np.broadcast_to(r, self.mach.shape)
 
-    @cached_property
-    def _cruise_stack(self) -> np.ndarray:
-        lf = self.cruise
-        return np.stack([self.row(getattr(lf, k), 0) for k in _LF_ARRAYS])
-
     def values_at(self, mach: float, names: tuple[str, ...]) -> list[float] | None:
         """Some fields of :meth:`level_at` as floats (interpolated); None off the grid."""
         if not (self.mach[0] <= mach <= self.mach[-1]):
             return None
-        memo = self.__dict__.setdefault("_substacks", {})
+        memo = self.memo("substacks")
         sub = memo.get(names)
         if sub is None:
             lf = self.cruise
@@ -275,15 +278,13 @@ class ConditionSolution:
     def level_at(self, mach: float) -> LevelFlight:
         """Level flight at one Mach (initial mass, the bank policy): interpolated off the grid
         (quadratic), or solved directly off the grid's ends."""
-        c = self.condition
-        if not (self.mach[0] <= mach <= self.mach[-1]):
+        values = self.values_at(mach, _LF_ARRAYS)
+        if values is None:
+            c = self.condition
             return self.model.level_flight(mach, c.altitude_m, c.mass_kg, c.engine_out,
                                            atm=self.atm, **self.policy)
-        i, w = quadratic_weights(self.mach, mach)
-        values = self._cruise_stack[:, i - 1:i + 2] @ w
-        out = dict(zip(_LF_ARRAYS, values, strict=True))
-        out["mach"] = float(mach)
-        return LevelFlight(operative_engines=self.cruise.operative_engines, **out)
+        return LevelFlight(operative_engines=self.cruise.operative_engines,
+                           **dict(zip(_LF_ARRAYS, values, strict=True)))
 
     def banked_at(self, mach: float) -> tuple[float, float]:
         """Rudder (rad) in banked straight flight at the turn bank, (left, right), at ``mach``."""
@@ -315,9 +316,7 @@ def _level_margins(model: PerformanceModel, c: FlightCondition, policy_bank: flo
     m_lo = np.maximum(stall, MACH_FLOOR)
     frac = np.linspace(0.0, 1.0, CEILING_MACH_POINTS)[None, None, :]
     mach = m_lo + (model.variant.sweep_max_mach - m_lo) * frac
-    bank = None if not oei or math.isnan(policy_bank) else policy_bank
-    f = model.forces(mach, atm, mass, c.engine_out, bank_rad=bank,
-                     zero_sideslip=oei and bank is None)
+    f = model.forces(mach, atm, mass, c.engine_out, **policy_keywords(policy_bank, c.engine_out))
     n_live = model.operative_engines(c.engine_out)
     excess = n_live * model.propulsion.available_thrust_n(mach, atm, oei) - f.drag_n
     shape = (masses_kg.size * h.size, CEILING_MACH_POINTS)
@@ -392,7 +391,7 @@ def altitude_capability(model: PerformanceModel, engine_out: EngineOut, policy_b
     model): the ceiling does not depend on the present altitude, speed or fuel."""
     key = (engine_out, None if math.isnan(policy_bank) else round(policy_bank, 9),
            residual_climb_mps, delta_isa_k)
-    cache = model.__dict__.setdefault("_altitude_capability", {})
+    cache = model.caches.setdefault("altitude_capability", {})
     hit = cache.get(key)
     if hit is not None:
         return hit
