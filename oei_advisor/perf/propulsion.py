@@ -77,8 +77,8 @@ class SmoothTable:
 
 
     def on_grid(self, x_grid: np.ndarray) -> GridSlice:
-        """The table on a fixed grid of x, as a cubic in y per point: evaluated at any y
-        (broadcast against the grid) in a few array operations."""
+        """The table on a fixed grid of x, as a cubic in y per point: evaluated at one y in a
+        few array operations."""
         key = x_grid.tobytes()
         hit = self._grid_cache.get(key)
         if hit is None:
@@ -88,7 +88,7 @@ class SmoothTable:
 
 
 class GridSlice:
-    """A :class:`SmoothTable` with x fixed to a grid: f(x_i, y) for any y, in y's cells."""
+    """A :class:`SmoothTable` with x fixed to a grid: f(x_i, y) for one y, in y's cells."""
 
     def __init__(self, table: SmoothTable, x_grid: np.ndarray) -> None:
         x = np.asarray(x_grid, dtype=float)
@@ -110,26 +110,17 @@ class GridSlice:
         self._base = np.ascontiguousarray(base.transpose(2, 0, 1))
         self._y = table._y
         self._y_range = table._y_range
-        # a not-a-knot cubic spline through 4 points (or fewer) is a single cubic: its first
-        # cell's polynomial holds on the whole range
-        self._single = table._y.size <= 4
 
-    def __call__(self, y: ArrayLike) -> np.ndarray:
-        yb = np.asarray(y, dtype=float)
+    def __call__(self, y: float) -> np.ndarray:
+        """f(x_i, y) on the grid, for one y (the thrust table's σ at one altitude)."""
         lo, hi = self._y_range
-        yc = np.minimum(np.maximum(yb, lo), hi)
-        if self._single:
-            iy = 0
-            d = yc - lo
-        elif yc.ndim == 0:
-            iy = min(int(np.searchsorted(self._y, yc, side="right")) - 1, self._y.size - 2)
-            d = float(yc) - float(self._y[iy])
-        else:
-            raise ValueError("a multi-cell grid slice takes one y at a time")
+        yc = min(max(float(y), lo), hi)
+        iy = min(int(np.searchsorted(self._y, yc, side="right")) - 1, self._y.size - 2)
+        d = yc - float(self._y[iy])
         c0, c1, c2, c3 = self._coef[iy]
         out = ((c0 * d + c1) * d + c2) * d + c3
-        ey = yb - yc
-        if ey.any():
+        ey = float(y) - yc
+        if ey:
             b0, b1, b2, _ = self._base[iy]
             out = out + ey * ((3 * b0 * d + 2 * b1) * d + b2)
         return out
@@ -248,11 +239,15 @@ class Propulsion:
             return self.sfc_per_s(mach_grid, atm, thrust_per_engine_n)
         tau = self.thrust_ratio(thrust_per_engine_n, atm)
         base = self._sfc_table.on_grid(mach_grid)(tau)
+        return (self._sfc_scale(atm) / SECONDS_PER_HOUR) * base
+
+    def _sfc_scale(self, atm: Atmosphere) -> ArrayLike:
+        """cf·θ^x of Eq. 5: the variant's calibration and temperature exponent (App. D's 0.606
+        unless the variant fits its own)."""
         exponent = self.variant.sfc_theta_exponent
         if not np.isfinite(exponent):
             exponent = self.data.sfc_theta_exponent
-        return (self.variant.sfc_correction_factor * atm.theta**exponent / SECONDS_PER_HOUR) * \
-            base
+        return self.variant.sfc_correction_factor * atm.theta**exponent
 
     def available_thrust_n(
         self, mach: ArrayLike, atm: Atmosphere, one_engine_out: bool = False
@@ -296,11 +291,7 @@ class Propulsion:
             base = a * tau**2 + b * tau + c
         else:
             base = self._sfc_table(m, tau)
-        exponent = self.variant.sfc_theta_exponent
-        if not np.isfinite(exponent):
-            exponent = self.data.sfc_theta_exponent
-        scale = self.variant.sfc_correction_factor * atm.theta**exponent
-        return scale * base
+        return self._sfc_scale(atm) * base
 
     def sfc_per_s(
         self, mach: ArrayLike, atm: Atmosphere, thrust_per_engine_n: ArrayLike
