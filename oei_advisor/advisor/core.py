@@ -36,7 +36,7 @@ from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput
 from oei_advisor.advisor.perf_factor import FuelSample, PerfFactorEstimator
 from oei_advisor.advisor.turn_advice import TurnRecommendation, recommend_turn
 from oei_advisor.aircraft.loader import Aircraft, load_aircraft, usable_fuel_kg
-from oei_advisor.perf.atmosphere import G0_MPS2, cas_from_mach, isa
+from oei_advisor.perf.atmosphere import cas_from_mach, isa
 from oei_advisor.perf.cruise import Objective, Optimum, Schedule
 from oei_advisor.perf.envelope import best_glide_tas_mps, stall_tas_mps
 from oei_advisor.perf.model import EngineOut, PerformanceModel
@@ -323,11 +323,9 @@ class Advisor:
                 problems += list(self._assessment.problems)
         if not problems and isinstance(air, AirDataInput) and isinstance(eng, EngineStateInput):
             atm = isa(float(air.pressure_altitude_m))
-            tas = air.mach * atm.speed_of_sound_mps
-            stall = math.sqrt(2.0 * eng.gross_mass_kg * G0_MPS2 / (
-                atm.density_kgpm3 * self.model.wing_area_m2 *
-                self.aircraft.aero.cl_max_clean))                            # Eq. 14
-            problems += check_airspeed(tas, stall)
+            problems += check_airspeed(air.mach * atm.speed_of_sound_mps,
+                                       float(self.model.stall_tas_mps(atm.density_kgpm3,
+                                                                      eng.gross_mass_kg)))
         return problems
 
     def _compute(self, now_s: float, clock_problem: str,
@@ -403,10 +401,6 @@ class Advisor:
     def _usable_fuel(self, eng: EngineStateInput) -> float:
         return usable_fuel_kg(self.aircraft.mass, eng.fuel_mass_kg, self.reserve_fraction)
 
-    def _policy_bank(self) -> float | None:
-        """The trim's lateral policy as a FlightCondition field (see AdvisorConfig)."""
-        return self.config.bank_toward_live_engine_rad
-
     def _solution(self, air: AirDataInput, eng: EngineStateInput, engine_out: EngineOut,
                   usable: float, cache: OrderedDict | None = None) -> ConditionSolution:
         """The flight condition's solution, solved once and kept while the condition holds.
@@ -423,7 +417,7 @@ class Advisor:
             return hit
         sol = solve(self.model, FlightCondition(
             air.pressure_altitude_m, eng.gross_mass_kg, engine_out, usable,
-            self._policy_bank(), cfg.turn_bank_rad))
+            cfg.bank_toward_live_engine_rad, cfg.turn_bank_rad))
         cache[key] = sol
         if len(cache) > self.cache_size:
             cache.popitem(last=False)

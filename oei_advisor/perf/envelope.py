@@ -66,11 +66,8 @@ def max_operating_mach(model: PerformanceModel, altitude_m: ArrayLike) -> np.nda
 
 def stall_tas_mps(model: PerformanceModel, altitude_m: ArrayLike, mass_kg: ArrayLike,
                   load_factor: ArrayLike = 1.0) -> np.ndarray:
-    """Eq. 14: Vs = sqrt(2 n W / (ρ S CLmax)), clean CLmax."""
-    atm = isa(altitude_m)
-    w = np.asarray(mass_kg) * G0_MPS2 * np.asarray(load_factor)
-    return np.sqrt(2 * w / (atm.density_kgpm3 * model.wing_area_m2 *
-                            model.aircraft.aero.cl_max_clean))
+    """Eq. 14: Vs = sqrt(2 n W / (ρ S CLmax)), clean CLmax, at a pressure altitude (ISA)."""
+    return model.stall_tas_mps(isa(altitude_m).density_kgpm3, mass_kg, load_factor)
 
 
 def vmca_closed_form_tas_mps(model: PerformanceModel, altitude_m: ArrayLike) -> np.ndarray:
@@ -173,9 +170,7 @@ def envelope_of(sol: ConditionSolution) -> SpeedEnvelope:
         vmca = float(vmca_closed_form_tas_mps(model, c.altitude_m)) / a
     else:
         vmca = vmca_from_excess(sol.control_mach, sol.control_excess[0], a) / a
-    stall = float(np.sqrt(2 * c.mass_kg * G0_MPS2 / (float(sol.atm.density_kgpm3) *
-                                                     model.wing_area_m2 *
-                                                     model.aircraft.aero.cl_max_clean))) / a
+    stall = float(model.stall_tas_mps(sol.atm.density_kgpm3, c.mass_kg)) / a
     return SpeedEnvelope(
         stall_mach=stall, vmca_mach=vmca, min_level_mach=low, max_level_mach=high,
         max_level_capped=capped, speed_of_sound_mps=a,

@@ -146,6 +146,13 @@ class PerformanceModel:
     def span_m(self) -> float:
         return self.aircraft.geometry.wing.span_m
 
+    def stall_tas_mps(self, density_kgpm3: ArrayLike, mass_kg: ArrayLike,
+                      load_factor: ArrayLike = 1.0) -> np.ndarray:
+        """Eq. 14: Vs = sqrt(2 n W / (ρ S CLmax)), clean CLmax (broadcasts; floats in, a
+        float out)."""
+        return np.sqrt(2.0 * G0_MPS2 * np.multiply(mass_kg, load_factor) / (
+            np.multiply(density_kgpm3, self.wing_area_m2 * self.aircraft.aero.cl_max_clean)))
+
     def operative_engines(self, engine_out: EngineOut) -> int:
         n = self.aircraft.propulsion.engine_count
         return n if engine_out is EngineOut.NONE else n - 1

@@ -311,8 +311,7 @@ def _level_margins(model: PerformanceModel, c: FlightCondition, policy_bank: flo
     a = atm.speed_of_sound_mps
     mass = masses_kg[:, None, None]
     weight = mass * G0_MPS2
-    stall = np.sqrt(2 * weight / (atm.density_kgpm3 * model.wing_area_m2 *
-                                  model.aircraft.aero.cl_max_clean)) / a
+    stall = model.stall_tas_mps(atm.density_kgpm3, mass) / a
     m_lo = np.maximum(stall, MACH_FLOOR)
     frac = np.linspace(0.0, 1.0, CEILING_MACH_POINTS)[None, None, :]
     mach = m_lo + (model.variant.sweep_max_mach - m_lo) * frac
