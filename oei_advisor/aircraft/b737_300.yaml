@@ -261,3 +261,29 @@ variants:
     vmca_method: lateral_trim          # rudder-limited speed from the Eq. 20 solution
     lateral_trim_mode: zero_sideslip
     sweep_max_mach: 0.84
+    # Lateral control derivatives from geometry (issue 13), instead of Table 8, whose values
+    # do not fit together: Cnδr/Cyδr implies a 41.6 m fin arm (fuselage 32.2 m), Clδr/Cyδr
+    # puts the fin force 23.6 m up (fin 6.15 m), and Cnδa > 0 with Clδa > 0 is proverse
+    # aileron yaw. Derivation (Roskam, Airplane Flight Dynamics Part I ch. 4 / Airplane Design
+    # Part VI ch. 8 and 10; DATCOM plain-flap effectiveness), Table 2-5 geometry:
+    #   fin:    CLαv = 2.5/rad (the same end-plated low-AR fin slope as Cnr above), ηv = 0.95,
+    #           Sv/S = 23.13/105.4 = 0.2195; rudder chord ratio 0.226 (= rudder/fin area,
+    #           full-span rudder): thin-airfoil τ = 1 - (θ - sin θ)/π, cos θ = 2 cf/c - 1,
+    #           = 0.582, x 0.8 (viscous/gap correction, Roskam VI Fig. 8.15) -> τr = 0.465.
+    #           Cyδr = CLαv τr ηv Sv/S = 0.2424/rad
+    #           Cnδr = -Cyδr lv/b, lv = 15.5 m (CG to fin a.c., as for Cnr) = -0.1301/rad
+    #           Clδr = +Cyδr zv/b, zv = 4.5 m (fuselage radius 2.0 m + the fin MAC height
+    #           2.54 m, fin taper 0.315 from its area and MAC) = +0.0378/rad
+    #   wing:   strip theory, Clδa = 2 CLαw τa/(S b) ∫ c(y) y dy over 0.70-0.95 of the
+    #           semi-span, CLαw = 5.87/rad (Table 10), cf/c = 0.25: τa = 0.609 x 0.8 = 0.487,
+    #           trapezoidal chord 7.32 -> 1.62 m: ∫ c y dy = 111.0 m³ -> Clδa = 0.2086/rad
+    #           Cnδa = Ka CL Clδa, Ka = -0.20 (adverse yaw, Roskam VI Fig. 10.48, A 8,
+    #           λ 0.25, inboard station 0.7) at the cruise CL 0.5 -> -0.0209/rad; Cyδa = 0.
+    # The calibrated JSBSim 737-300 (oei_advisor/sim/jsbsim_aircraft) carries the same values.
+    aero_overrides:
+      cy_delta_r_per_rad: 0.2424
+      cn_delta_r_per_rad: -0.1301
+      cl_delta_r_per_rad: 0.0378
+      cl_delta_a_per_rad: 0.2086
+      cn_delta_a_per_rad: -0.0209
+      cy_delta_a_per_rad: 0.0

@@ -8,7 +8,7 @@ range, so a unit slip (feet for metres, degrees for radians) fails loudly at loa
 from __future__ import annotations
 
 import math
-from dataclasses import MISSING, dataclass, field, fields
+from dataclasses import MISSING, dataclass, field, fields, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -213,6 +213,9 @@ class Variant:
     vmca_thrust_mach: float = _r(0.0, 0.9, 0.2)
     lateral_trim_mode: str = "bank"
     sweep_max_mach: float = _r(0.5, 0.95, 0.8)
+    # aerodynamic coefficients this variant uses instead of the aircraft's (SI, per rad):
+    # the corrected variant's lateral control derivatives from geometry (see the YAML)
+    aero_overrides: tuple[tuple[str, float], ...] = ()
 
 
 VARIANT_CHOICES: dict[str, tuple[str, ...]] = {
@@ -246,6 +249,13 @@ class Aircraft:
             raise AircraftDataError(
                 f"unknown model variant {name!r}; this aircraft has {sorted(self.variants)}"
             ) from None
+
+    def aero_for(self, variant: Variant) -> Aerodynamics:
+        """The aerodynamic data a variant computes with: the aircraft's, with the variant's
+        ``aero_overrides`` (validated against the same ranges when the file was loaded)."""
+        if not variant.aero_overrides:
+            return self.aero
+        return replace(self.aero, **dict(variant.aero_overrides))
 
     def engine_arm_m(self, variant: Variant) -> float:
         """Lateral thrust arm: the variant's override (thesis: 9.0 m) or the aircraft's."""
@@ -331,8 +341,23 @@ def _propulsion(raw: dict[str, Any]) -> Propulsion:
     )
 
 
-def _variant(name: str, raw: dict[str, Any]) -> Variant:
-    variant = _build(Variant, raw, f"variants.{name}", name=name)
+def _variant(name: str, raw: dict[str, Any], aero: Aerodynamics) -> Variant:
+    if not isinstance(raw, dict):
+        raise AircraftDataError(f"variants.{name}: expected a mapping")
+    raw = dict(raw)
+    overrides = raw.pop("aero_overrides", None) or {}
+    where = f"variants.{name}.aero_overrides"
+    if not isinstance(overrides, dict):
+        raise AircraftDataError(f"{where}: expected a mapping")
+    si = _to_si(overrides, where)
+    unknown = sorted(set(si) - {f.name for f in fields(Aerodynamics)})
+    if unknown:
+        raise AircraftDataError(f"{where}: unknown key(s) {unknown}")
+    # the same ranges as the aircraft's own coefficients
+    _build(Aerodynamics, {**{f.name: getattr(aero, f.name) for f in fields(Aerodynamics)},
+                          **si}, where)
+    variant = _build(Variant, raw, f"variants.{name}", name=name,
+                     aero_overrides=tuple(sorted((k, float(v)) for k, v in si.items())))
     for key, allowed in VARIANT_CHOICES.items():
         if getattr(variant, key) not in allowed:
             raise AircraftDataError(
@@ -408,15 +433,16 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
         propulsion = _section(raw, "propulsion")
         if not isinstance(propulsion, dict):
             raise AircraftDataError("propulsion: expected a mapping")
+        aero = _build(Aerodynamics, _section(raw, "aerodynamics"), "aerodynamics")
         aircraft = Aircraft(
             name=str(_section(raw, "name")),
             engine=str(raw.get("engine", "")),
             geometry=geometry,
             mass=_build(MassData, _section(raw, "mass"), "mass"),
-            aero=_build(Aerodynamics, _section(raw, "aerodynamics"), "aerodynamics"),
+            aero=aero,
             propulsion=_propulsion(propulsion),
             limits=_build(ControlLimits, _section(raw, "control_limits"), "control_limits"),
-            variants={str(n): _variant(str(n), v) for n, v in variants.items()},
+            variants={str(n): _variant(str(n), v, aero) for n, v in variants.items()},
             speed_limits=_build(SpeedLimits, _section(raw, "speed_limits"), "speed_limits"),
             source=source,
         )

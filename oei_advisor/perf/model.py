@@ -8,7 +8,7 @@ All inputs broadcast (numpy), so a whole speed sweep is one call.
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -122,8 +122,12 @@ class PerformanceModel:
     """The thesis's performance model for one aircraft and one variant."""
 
     def __init__(self, aircraft: Aircraft | None = None, variant: str = DEFAULT_VARIANT) -> None:
-        self.aircraft = aircraft or load_aircraft()
-        self.variant: Variant = self.aircraft.variant(variant)
+        aircraft = aircraft or load_aircraft()
+        self.variant: Variant = aircraft.variant(variant)
+        # the variant's own coefficients where it has them (corrected: geometric lateral
+        # control derivatives), so every reader of model.aircraft.aero sees the same data
+        self.aircraft = replace(aircraft, aero=aircraft.aero_for(self.variant)) \
+            if self.variant.aero_overrides else aircraft
         self.propulsion = Propulsion(self.aircraft.propulsion, self.variant)
         self.aero = Aerodynamics(self.aircraft, self.variant)
         self.engine_arm_m = self.aircraft.engine_arm_m(self.variant)

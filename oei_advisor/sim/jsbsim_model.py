@@ -39,7 +39,10 @@ PSF_TO_PA = 47.880258889
 RANKINE_TO_K = 5.0 / 9.0
 SLUGFT3_TO_KGM3 = 515.378818
 LBF_TO_N = 4.4482216152605
-AIRCRAFT = "737"
+AIRCRAFT = "737-300"          # the calibrated 737-300 shipped in jsbsim_aircraft/ (default)
+STOCK_AIRCRAFT = "737"        # JSBSim's own 737, unchanged but for the safety cleaning
+AIRCRAFT_CHOICES = (AIRCRAFT, STOCK_AIRCRAFT)
+SHIPPED_AIRCRAFT_DIR = Path(__file__).with_name("jsbsim_aircraft")
 ENGINE_COUNT = 2
 NATIVE_RATE_HZ = 120.0
 
@@ -53,13 +56,27 @@ def pressure_altitude_m(pressure_pa: float) -> float:
         pressure_pa / P_TROPOPAUSE_PA)
 
 
-def prepare_aircraft_dir(workdir: str | Path | None = None) -> Path:
-    """Write the cleaned 737 aircraft directory; returns the aircraft path (…/aircraft)."""
-    root = Path(jsbsim.get_default_root_dir())
+def prepare_aircraft_dir(workdir: str | Path | None = None, aircraft: str = AIRCRAFT,
+                         source: str | Path | None = None) -> Path:
+    """Write the aircraft directory JSBSim loads from; returns the aircraft path (…/aircraft).
+
+    ``737-300``: the calibrated aircraft shipped with the project, copied as it is (it has no
+    ``<input>``/socket ``<output>`` and has the payload mass; ``source`` overrides where it is
+    copied from: the sim calibration flies candidates). ``737``: JSBSim's own, cleaned."""
+    if aircraft not in AIRCRAFT_CHOICES:
+        raise ValueError(f"aircraft {aircraft!r}: expected one of {AIRCRAFT_CHOICES}")
     base = Path(workdir) if workdir else Path(tempfile.mkdtemp(prefix="oei_jsbsim_"))
-    target = base / "aircraft" / AIRCRAFT
+    if aircraft == AIRCRAFT:
+        source = Path(source) if source is not None else SHIPPED_AIRCRAFT_DIR / AIRCRAFT
+        for path in source.rglob("*.xml"):
+            dest = base / "aircraft" / AIRCRAFT / path.relative_to(source)
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            dest.write_bytes(path.read_bytes())
+        return base / "aircraft"
+    root = Path(jsbsim.get_default_root_dir())
+    target = base / "aircraft" / STOCK_AIRCRAFT
     target.mkdir(parents=True, exist_ok=True)
-    tree = ET.parse(root / "aircraft" / AIRCRAFT / f"{AIRCRAFT}.xml")
+    tree = ET.parse(root / "aircraft" / STOCK_AIRCRAFT / f"{STOCK_AIRCRAFT}.xml")
     fdm = tree.getroot()
     for tag in ("input", "output"):
         for element in fdm.findall(tag):
@@ -74,9 +91,9 @@ def prepare_aircraft_dir(workdir: str | Path | None = None) -> Path:
     for axis in ("x", "y", "z"):
         value = cg.find(axis).text if cg is not None and cg.find(axis) is not None else "0"
         ET.SubElement(loc, axis).text = value
-    tree.write(target / f"{AIRCRAFT}.xml")
-    for extra in (root / "aircraft" / AIRCRAFT).glob("*.xml"):
-        if extra.name != f"{AIRCRAFT}.xml":
+    tree.write(target / f"{STOCK_AIRCRAFT}.xml")
+    for extra in (root / "aircraft" / STOCK_AIRCRAFT).glob("*.xml"):
+        if extra.name != f"{STOCK_AIRCRAFT}.xml":
             (target / extra.name).write_bytes(extra.read_bytes())
     return base / "aircraft"
 
@@ -132,8 +149,10 @@ class SimState:
 class Jsbsim737:
     """The JSBSim 737 flown by our own controls (no JSBSim autopilot)."""
 
-    def __init__(self, ic: InitialConditions | None = None, workdir: str | Path | None = None):
-        self.aircraft_path = prepare_aircraft_dir(workdir)
+    def __init__(self, ic: InitialConditions | None = None, workdir: str | Path | None = None,
+                 aircraft: str = AIRCRAFT, source: str | Path | None = None):
+        self.aircraft = aircraft
+        self.aircraft_path = prepare_aircraft_dir(workdir, aircraft, source)
         root = jsbsim.get_default_root_dir()
         # JSBSim prints its banner to stdout; keep it quiet
         self.fdm = jsbsim.FGFDMExec(None)
@@ -141,8 +160,8 @@ class Jsbsim737:
         self.fdm.set_aircraft_path(str(self.aircraft_path))
         self.fdm.set_engine_path(os.path.join(root, "engine"))
         self.fdm.set_systems_path(os.path.join(root, "systems"))
-        if not self.fdm.load_model(AIRCRAFT):
-            raise RuntimeError("JSBSim could not load the 737")
+        if not self.fdm.load_model(aircraft):
+            raise RuntimeError(f"JSBSim could not load the {aircraft}")
         self.dt_s = self.fdm.get_delta_t()
         self.failed = [False] * ENGINE_COUNT
         self.empty_mass_kg = self.fdm["inertia/empty-weight-lbs"] * LB_TO_KG
@@ -198,6 +217,11 @@ class Jsbsim737:
     def trim(self) -> None:
         """JSBSim's steady-level trim (simple trim), keeping the failed engines failed."""
         self.fdm["simulation/do_simple_trim"] = 1
+        # JSBSim's trim can clear a stopped engine's fuel cutoff (a probe: failed, stepped,
+        # trimmed, the dead engine then burned its idle flow, 359 kg/h): apply it again
+        for index, failed in enumerate(self.failed):
+            if failed:
+                self.set_engine_failed(index, True)
 
     # -- engines ---------------------------------------------------------------------------
     def set_engine_failed(self, index: int, failed: bool) -> None:

@@ -1,0 +1,359 @@
+"""The calibrated JSBSim 737-300: derived from JSBSim's bundled ``737`` in JSBSim's own XML.
+
+:func:`build` writes ``737-300/737-300.xml`` and ``737-300/Engines/CFM56-3-MCT.xml`` from the
+installed JSBSim's ``737.xml`` (GPL, Dave Culp / Aeromatic; its header is kept) and this
+project's aircraft data. Every changed element carries an XML comment with its source or fit.
+The result is shipped in ``oei_advisor/sim/jsbsim_aircraft`` (``tools/make_sim_aircraft.py``
+writes it; a test checks that the shipped files are what the builder makes).
+
+What changes, and why (issue 13):
+
+* **Drag**: JSBSim's polar (CD0 0.021 rising with |α| to 0.042 at 15°, CDi 0.043 CL²) is
+  replaced by the thesis's trimmed polar (Table 9: CD0 0.016, K 0.0476) with the corrected
+  model's Lock/Korn drag rise, times one drag scale fitted on the manual's AEO rows (Table 21);
+  JSBSim's elevator drag is removed (a trimmed polar contains it). Added: the windmilling drag
+  of a stopped engine (Eq. 21) with its yawing moment, and the rudder/aileron trim drag
+  (Eq. 2, 3, 27), with the corrected model's coefficients.
+* **Engine**: TSFC follows Eq. 5, the corrected model's law (cf θ^x times the per-Mach
+  quadratic of Table 30 in thrust ratio FN/(δ FN*)), tabulated; no bleed penalty (the chart SFC
+  is installed SFC). Full throttle is the maximum-continuous rating: Table 28's max-cruise
+  thrust times the MCT ratio, on the thesis's 98.1 kN static thrust (Table 1).
+* **Lateral control**: a rudder side force (JSBSim's 737 has none) and rudder/aileron moment
+  derivatives from the geometry (the corrected variant's ``aero_overrides``).
+* **Safety**: no ``<input>`` (telnet 5137) and no socket ``<output>``; a payload point mass.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from oei_advisor.perf.atmosphere import isa
+from oei_advisor.perf.model import PerformanceModel
+from oei_advisor.perf.propulsion import THRUST_RATIO_RANGE
+
+AIRCRAFT_NAME = "737-300"
+ENGINE_FILE = "CFM56-3-MCT"
+LBF_PER_N = 1.0 / 4.4482216152605
+IN_PER_M = 1.0 / 0.0254
+# The one fitted constant of the simulated aircraft: the drag scale on the thesis's polar,
+# least squares on log(S.R) of the four AEO manual rows (thesis Table 21, 60 -> 50 t):
+# tools/make_sim_aircraft.py --fit. See the README, "The simulated 737-300".
+DRAG_SCALE = 0.9993
+
+
+@dataclass(frozen=True)
+class SimCalibration:
+    drag_scale: float = DRAG_SCALE
+    # > 1 only for the manual-row flights: the 60 t OEI rows ask for more than MCT (in the
+    # model too). TSFC depends on M, θ and FN/(δ FN*), not on the rating, so a higher rating
+    # changes no fuel flow, only what can be held.
+    rating_scale: float = 1.0
+
+
+def _comment(parent: ET.Element, index: int, text: str) -> None:
+    parent.insert(index, ET.Comment(f" oei_advisor: {text} "))
+
+
+def _product(parent: ET.Element, *items: tuple[str, str]) -> ET.Element:
+    prod = ET.SubElement(parent, "product")
+    for tag, text in items:
+        ET.SubElement(prod, tag).text = text
+    return prod
+
+
+def _table(parent: ET.Element, rows: np.ndarray, row_var: str, values: np.ndarray,
+           cols: np.ndarray | None = None, col_var: str | None = None,
+           fmt: str = "{:.6g}") -> ET.Element:
+    table = ET.SubElement(parent, "table")
+    if cols is None:
+        ET.SubElement(table, "independentVar").text = row_var
+        lines = [f"{fmt.format(r)}\t{fmt.format(v)}" for r, v in zip(rows, values, strict=True)]
+    else:
+        ET.SubElement(table, "independentVar", lookup="row").text = row_var
+        ET.SubElement(table, "independentVar", lookup="column").text = col_var
+        lines = ["\t" + "\t".join(fmt.format(c) for c in cols)]
+        lines += [fmt.format(r) + "\t" + "\t".join(fmt.format(v) for v in row)
+                  for r, row in zip(rows, values, strict=True)]
+    ET.SubElement(table, "tableData").text = "\n" + "\n".join(lines) + "\n"
+    return table
+
+
+def _function(name: str, description: str) -> ET.Element:
+    fn = ET.Element("function", name=name)
+    ET.SubElement(fn, "description").text = description
+    return fn
+
+
+def _find_function(axis: ET.Element, name: str) -> tuple[int, ET.Element]:
+    for i, child in enumerate(axis):
+        if child.tag == "function" and child.get("name") == name:
+            return i, child
+    raise RuntimeError(f"737.xml has no {name}")
+
+
+def _dead_engine_factor(index: int) -> ET.Element:
+    """1 while engine ``index`` is stopped (N2 below 20 %: seized or windmilling), 0 running
+    (idle N2 is 60 %)."""
+    holder = ET.Element("holder")
+    _table(holder, np.array([0.0, 20.0, 40.0]), f"propulsion/engine[{index}]/n2",
+           np.array([1.0, 1.0, 0.0]))
+    return holder[0]
+
+
+def _aerodynamics(aero: ET.Element, model: PerformanceModel, cal: SimCalibration,
+                  engine_y_in: list[float]) -> None:
+    a = model.aircraft.aero
+    axes = {axis.get("name"): axis for axis in aero.findall("axis")}
+    drag = axes["DRAG"]
+    k = cal.drag_scale
+    # CD0: flat at Table 9's value in the normal range, JSBSim's post-stall rise kept beyond
+    i, cd0 = _find_function(drag, "aero/coefficient/CD0")
+    drag.remove(cd0)
+    cd0 = _function("aero/coefficient/CD0", "Drag_at_zero_lift")
+    prod = _product(cd0, ("property", "aero/qbar-psf"), ("property", "metrics/Sw-sqft"),
+                    ("value", f"{k:.6g}"))
+    _table(prod, np.array([-1.57, -0.26, 0.0, 0.26, 1.57]), "aero/alpha-rad",
+           np.array([1.5, a.cd0_clean, a.cd0_clean, a.cd0_clean, 1.5]))
+    drag.insert(i, cd0)
+    _comment(drag, i, f"CD0 = {a.cd0_clean} (thesis Table 9, clean) x drag scale {k:.4f} "
+                      "(fitted on thesis Table 21, the manual's AEO rows); was 0.021 rising "
+                      "with |alpha| to 0.042 at 0.26 rad")
+    i, cdi = _find_function(drag, "aero/coefficient/CDi")
+    cdi.find("product/value").text = f"{a.k_induced_clean * k:.6g}"
+    _comment(drag, i, f"CDi = K CL^2, K = {a.k_induced_clean} (thesis Table 9) x drag scale; "
+                      "was 0.043")
+    # wave drag: Lock 20 (M - Mcrit)^4, Mcrit = Mdd(CL) - 0.108, Korn's CL dependence
+    i, cdm = _find_function(drag, "aero/coefficient/CDmach")
+    drag.remove(cdm)
+    per_cl, at_zero_cl = model.aero._mcrit_terms
+    cdm = _function("aero/coefficient/CDmach", "Drag_due_to_mach")
+    prod = _product(cdm, ("property", "aero/qbar-psf"), ("property", "metrics/Sw-sqft"),
+                    ("value", f"{model.aircraft.aero.wave_drag_coefficient * k:.6g}"))
+    power = ET.SubElement(prod, "pow")
+    mx = ET.SubElement(power, "max")
+    ET.SubElement(mx, "value").text = "0"
+    summ = ET.SubElement(mx, "sum")
+    ET.SubElement(summ, "property").text = "velocities/mach"
+    ET.SubElement(summ, "value").text = f"{-at_zero_cl:.6g}"
+    cl_term = ET.SubElement(summ, "product")
+    ET.SubElement(cl_term, "value").text = f"{per_cl:.6g}"
+    root = ET.SubElement(cl_term, "pow")
+    ET.SubElement(root, "property").text = "aero/cl-squared"
+    ET.SubElement(root, "value").text = "0.5"
+    ET.SubElement(power, "value").text = f"{model.aircraft.aero.wave_drag_exponent:g}"
+    drag.insert(i, cdm)
+    _comment(drag, i, "compressibility drag: Lock's 20 (M - Mcrit)^4 with Korn's Mdd(CL), "
+                      f"Mdd {model.variant.drag_divergence_mach} at CL 0.5 (the corrected "
+                      "model's, fitted on Table 21) x drag scale; was 0 below M 0.79")
+    i, cdde = _find_function(drag, "aero/coefficient/CDde")
+    drag.remove(cdde)
+    _comment(drag, i, "CDde (0.059 |elevator|) removed: the thesis's polar is the trimmed one")
+    # windmilling drag and its yaw of a stopped engine (Eq. 21)
+    mach = np.round(np.arange(0.0, 1.0001, 0.1), 3)
+    cd_wm = model.aero.windmilling_drag_coefficient(mach)
+    yaw = axes["YAW"]
+    for e, y_in in enumerate(engine_y_in):
+        fn = _function(f"aero/coefficient/CDwindmill{e}", f"Windmilling_drag_engine_{e}")
+        prod = _product(fn, ("property", "aero/qbar-psf"), ("property", "metrics/Sw-sqft"))
+        prod.append(_dead_engine_factor(e))
+        _table(prod, mach, "velocities/mach", cd_wm)
+        _comment(drag, len(drag), f"windmilling drag of engine {e} when stopped: Eq. 21 "
+                                  "(Torenbeek App. F, nozzle diameter 1.25 m, Vn/V 0.92), "
+                                  "as the corrected model")
+        drag.append(fn)
+        fn = _function(f"aero/coefficient/Cnwindmill{e}", f"Yaw_due_to_windmilling_{e}")
+        prod = _product(fn, ("property", "aero/qbar-psf"), ("property", "metrics/Sw-sqft"),
+                        ("value", f"{y_in / 12.0:.6g}"))
+        prod.append(_dead_engine_factor(e))
+        _table(prod, mach, "velocities/mach", cd_wm)
+        _comment(yaw, len(yaw), f"the windmilling drag's yawing moment, engine {e} at "
+                                f"y = {y_in:g} in")
+        yaw.append(fn)
+    # rudder and aileron trim drag, Eq. 2/3/27: w_r δr² + w_a δa² + w_y (Cyδr δr)²
+    w_r, w_a, w_y = model.aero.control_drag_weights()
+    w_rudder = w_r + w_y * a.cy_delta_r_per_rad ** 2
+    for name, prop, weight in (("CDrudder", "fcs/rudder-pos-rad", w_rudder),
+                               ("CDaileron", "fcs/left-aileron-pos-rad", w_a)):
+        fn = _function(f"aero/coefficient/{name}", f"Trim_drag_{name[2:]}")
+        prod = _product(fn, ("property", "aero/qbar-psf"), ("property", "metrics/Sw-sqft"),
+                        ("property", prop), ("property", prop), ("value", f"{weight:.6g}"))
+        _comment(drag, len(drag), f"{name[2:]} trim drag, Eq. 2/3/27 (profile + induced, "
+                                  "the corrected model's coefficient)")
+        drag.append(fn)
+    # lateral control derivatives from geometry (the corrected variant's aero_overrides)
+    side = axes["SIDE"]
+    fn = _function("aero/coefficient/CYdr", "Side_force_due_to_rudder")
+    _product(fn, ("property", "aero/qbar-psf"), ("property", "metrics/Sw-sqft"),
+             ("property", "fcs/rudder-pos-rad"), ("value", f"{a.cy_delta_r_per_rad:.6g}"))
+    _comment(side, len(side), "rudder side force, Cy_dr from the fin geometry (aircraft YAML, "
+                              "variants.corrected.aero_overrides); JSBSim's 737 had none")
+    side.append(fn)
+    roll = axes["ROLL"]
+    i, clda = _find_function(roll, "aero/coefficient/Clda")
+    clda.find("product").remove(clda.find("product/table"))
+    ET.SubElement(clda.find("product"), "value").text = f"{a.cl_delta_a_per_rad:.6g}"
+    _comment(roll, i, "Cl_da from strip theory (aircraft YAML); was 0.100 -> 0.033 over M 0-2")
+    i, cldr = _find_function(roll, "aero/coefficient/Cldr")
+    cldr.find("product/value").text = f"{a.cl_delta_r_per_rad:.6g}"
+    _comment(roll, i, "Cl_dr = Cy_dr zv/b (fin geometry, aircraft YAML); was 0.01")
+    i, cndr = _find_function(yaw, "aero/coefficient/Cndr")
+    cndr.find("product/value").text = f"{a.cn_delta_r_per_rad:.6g}"
+    _comment(yaw, i, "Cn_dr = -Cy_dr lv/b (fin geometry, aircraft YAML); was -0.20")
+    fn = _function("aero/coefficient/Cnda", "Yaw_moment_due_to_aileron")
+    _product(fn, ("property", "aero/qbar-psf"), ("property", "metrics/Sw-sqft"),
+             ("property", "metrics/bw-ft"), ("property", "fcs/left-aileron-pos-rad"),
+             ("value", f"{a.cn_delta_a_per_rad:.6g}"))
+    _comment(yaw, len(yaw), "adverse aileron yaw, Cn_da = -0.2 CL Cl_da (aircraft YAML)")
+    yaw.append(fn)
+
+
+def _engine_xml(model: PerformanceModel, idle_table: tuple, rating_scale: float = 1.0
+                ) -> ET.Element:
+    p = model.aircraft.propulsion
+    static_lbf = p.static_thrust_sea_level_n * LBF_PER_N
+    mct = p.max_continuous_over_cruise
+    eng = ET.Element("turbine_engine", name=ENGINE_FILE)
+    eng.append(ET.Comment(
+        " oei_advisor: derived from JSBSim's CFM56.xml (Aero-Matic v 0.8) for the calibrated "
+        "737-300. Static thrust the thesis's Table 1 (98.1 kN); full throttle is the maximum-"
+        "continuous rating (thesis Table 28 max cruise x the MCT ratio "
+        f"{mct:.4f}, aircraft YAML); TSFC the corrected model's Eq. 5; no bleed penalty. "))
+    for tag, text in (("milthrust", f"{static_lbf:.1f}"), ("bypassratio", "5.0"),
+                      ("bleed", "0.0"), ("idlen1", "30.0"), ("idlen2", "60.0"),
+                      ("maxn1", "100.0"), ("maxn2", "100.0"), ("augmented", "0"),
+                      ("injected", "0")):
+        ET.SubElement(eng, tag).text = text
+    # TSFC = cf θ^x · Eq. 5(M, τ), τ = FN/(δ FN*) (the corrected model's law)
+    mach = np.round(np.arange(0.0, 0.9501, 0.05), 3)
+    tau = np.round(np.arange(0.1, 1.0001, 0.05), 3)
+    lo, hi = THRUST_RATIO_RANGE       # the model clamps τ to the chart's range; so does this
+    base = np.array([[float(model.propulsion._sfc_table(m, min(max(t, lo), hi))) for t in tau]
+                     for m in mach])
+    v = model.variant
+    # JSBSim reads <tsfc> itself as a function body when it holds an operation
+    prod = ET.SubElement(ET.SubElement(eng, "tsfc"), "product")
+    ET.SubElement(prod, "value").text = f"{v.sfc_correction_factor:.6g}"
+    pw = ET.SubElement(prod, "pow")
+    ET.SubElement(pw, "property").text = "atmosphere/theta"
+    ET.SubElement(pw, "value").text = f"{v.sfc_theta_exponent:.6g}"
+    _table(prod, mach, "velocities/mach", base, tau,
+           "systems/oei-sim/thrust-ratio-#", fmt="{:.5g}")
+    # thrust: Table 28 x MCT ratio, with JSBSim's idle on the same grid (full = R)
+    alt_ft = np.asarray(p.cruise_thrust_altitude_ft, dtype=float) if hasattr(
+        p, "cruise_thrust_altitude_ft") else None
+    sigma = np.asarray(p.cruise_thrust_sigma)
+    table_mach = np.asarray(p.cruise_thrust_mach)
+    ratio = np.asarray(p.cruise_thrust_ratio) * (mct * rating_scale)   # rows σ, cols Mach
+    if alt_ft is None:
+        alt_ft = np.array([_density_altitude_ft(s) for s in sigma])
+    order = np.argsort(alt_ft)
+    alt_ft, ratio = alt_ft[order], ratio[order]
+    idle_mach, idle_alt, idle_val = idle_table
+    idle = np.array([[_bilinear(idle_mach, idle_alt, idle_val, m, h) for h in alt_ft]
+                     for m in table_mach])
+    full = ratio.T                                           # rows Mach, cols altitude
+    mil = (full - idle) / (1.0 - idle)
+    for name, values, note in (
+            ("IdleThrust", idle, "JSBSim's CFM56 idle, on the max-thrust grid"),
+            ("MilThrust", mil, "full throttle = Table 28 x MCT ratio: (R - idle)/(1 - idle), "
+                               "JSBSim's thrust law being idle + (mil - idle) N2norm^2")):
+        eng.append(ET.Comment(f" oei_advisor: {note} "))
+        fn = ET.SubElement(eng, "function", name=name)
+        _table(fn, table_mach, "velocities/mach", values, np.round(alt_ft, 0),
+               "atmosphere/density-altitude", fmt="{:.5g}")
+    return eng
+
+
+def _density_altitude_ft(sigma: float) -> float:
+    from scipy.optimize import brentq
+    return brentq(lambda h: float(isa(h).sigma) - sigma, -1000.0, 20000.0) / 0.3048
+
+
+def _bilinear(xs: np.ndarray, ys: np.ndarray, vals: np.ndarray, x: float, y: float) -> float:
+    i = int(np.clip(np.searchsorted(xs, x) - 1, 0, len(xs) - 2))
+    j = int(np.clip(np.searchsorted(ys, y) - 1, 0, len(ys) - 2))
+    tx = min(max((x - xs[i]) / (xs[i + 1] - xs[i]), 0.0), 1.0)
+    ty = min(max((y - ys[j]) / (ys[j + 1] - ys[j]), 0.0), 1.0)
+    return float((1 - tx) * (1 - ty) * vals[i, j] + tx * (1 - ty) * vals[i + 1, j]
+                 + (1 - tx) * ty * vals[i, j + 1] + tx * ty * vals[i + 1, j + 1])
+
+
+def _read_table(fn: ET.Element) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    lines = [ln.split() for ln in fn.find("table/tableData").text.strip().splitlines()]
+    cols = np.array([float(c) for c in lines[0]])
+    rows = np.array([float(ln[0]) for ln in lines[1:]])
+    vals = np.array([[float(v) for v in ln[1:]] for ln in lines[1:]])
+    return rows, cols, vals
+
+
+def _thrust_ratio_system(engines: int, static_lbf: float) -> ET.Element:
+    """τ = FN/(δ FN*) per engine as a property, for the TSFC table (JSBSim tables take
+    properties, not expressions)."""
+    system = ET.Element("system", name="oei-sim thrust ratio")
+    channel = ET.SubElement(system, "channel", name="thrust ratio")
+    for e in range(engines):
+        comp = ET.SubElement(channel, "fcs_function", name=f"systems/oei-sim/thrust-ratio-{e}")
+        fn = ET.SubElement(comp, "function")
+        quot = ET.SubElement(fn, "quotient")
+        ET.SubElement(quot, "property").text = f"propulsion/engine[{e}]/thrust-lbs"
+        den = ET.SubElement(quot, "product")
+        ET.SubElement(den, "property").text = "atmosphere/delta"
+        ET.SubElement(den, "value").text = f"{static_lbf:.1f}"
+    return system
+
+
+def build(jsbsim_root: str | Path, out_dir: str | Path,
+          cal: SimCalibration | None = None, model: PerformanceModel | None = None) -> Path:
+    """Write the calibrated 737-300 (aircraft dir ``out_dir/737-300``); returns its path."""
+    cal = cal or SimCalibration()
+    model = model or PerformanceModel(variant="corrected")
+    root = Path(jsbsim_root)
+    parser = ET.XMLParser(target=ET.TreeBuilder(insert_comments=True))
+    tree = ET.parse(root / "aircraft" / "737" / "737.xml", parser)
+    fdm = tree.getroot()
+    fdm.set("name", AIRCRAFT_NAME)
+    for tag in ("input", "output"):
+        for element in fdm.findall(tag):
+            fdm.remove(element)
+    _comment(fdm, 0, "the calibrated 737-300 of oei_advisor, derived from JSBSim's 737.xml "
+                     "(GPL, header below) by oei_advisor/sim/aircraft_737_300.py; every change "
+                     "is marked 'oei_advisor:'. No <input> (telnet 5137) and no socket "
+                     "<output>: removed")
+    balance = fdm.find("mass_balance")
+    cg = balance.find("location")
+    payload = ET.SubElement(balance, "pointmass", name="payload")
+    ET.SubElement(payload, "weight", unit="LBS").text = "0"
+    loc = ET.SubElement(payload, "location", unit="IN")
+    for axis in ("x", "y", "z"):
+        ET.SubElement(loc, axis).text = cg.find(axis).text.strip()
+    _comment(balance, len(balance) - 1, "payload point mass at the CG: sets the gross mass")
+    prop = fdm.find("propulsion")
+    engine_y = []
+    for engine in prop.findall("engine"):
+        engine.set("file", ENGINE_FILE)
+        engine_y.append(float(engine.find("thruster/location/y").text))
+    _comment(prop, 0, f"engines: {ENGINE_FILE} (Engines/), the CFM56 with an MCT rating and "
+                      "Eq. 5 TSFC")
+    _aerodynamics(fdm.find("aerodynamics"), model, cal, engine_y)
+    static_lbf = model.aircraft.propulsion.static_thrust_sea_level_n * LBF_PER_N
+    fcs = fdm.find("flight_control")
+    fdm.insert(list(fdm).index(fcs), _thrust_ratio_system(len(engine_y), static_lbf))
+    target = Path(out_dir) / AIRCRAFT_NAME
+    (target / "Engines").mkdir(parents=True, exist_ok=True)
+    ET.indent(tree, space="  ")
+    tree.write(target / f"{AIRCRAFT_NAME}.xml", encoding="unicode", xml_declaration=True)
+    stock = ET.parse(root / "engine" / "CFM56.xml").getroot()
+    idle = _read_table(next(f for f in stock.findall("function") if f.get("name") ==
+                            "IdleThrust"))
+    eng = ET.ElementTree(_engine_xml(model, idle, cal.rating_scale))
+    ET.indent(eng, space="  ")
+    eng.write(target / "Engines" / f"{ENGINE_FILE}.xml", encoding="unicode",
+              xml_declaration=True)
+    for extra in (root / "aircraft" / "737").glob("*.xml"):
+        if extra.name != "737.xml":
+            (target / extra.name).write_bytes(extra.read_bytes())
+    return target
