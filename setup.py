@@ -40,6 +40,7 @@ setup(
             "oei-bag = oei_advisor.cli.bag:main",
             "oei-mission = oei_advisor.cli.mission:main",
             "oei-demo = oei_advisor.cli.demo:main",
+            "oei-sim-check = oei_advisor.cli.sim_check:main",
         ],
     },
 )

@@ -45,7 +45,13 @@ from oei_advisor.ros.conversions import air_data_to_msg, engine_state_to_msg, s_
 from oei_advisor.sim.events import apply_event
 from oei_advisor.sim.faults import FaultInjector
 from oei_advisor.sim.flight import SimulatedFlight
-from oei_advisor.sim.jsbsim_model import ENGINE_COUNT, InitialConditions, SimState
+from oei_advisor.sim.jsbsim_model import AIRCRAFT as SIM_AIRCRAFT
+from oei_advisor.sim.jsbsim_model import (
+    AIRCRAFT_CHOICES,
+    ENGINE_COUNT,
+    InitialConditions,
+    SimState,
+)
 from oei_advisor.sim.scenario import Event, ScenarioClock, ScenarioError, load_scenario
 from oei_advisor.sim.sensors import air_data_sample, engine_state_sample
 
@@ -77,6 +83,8 @@ PARAMETERS: dict[str, tuple[Any, str, dict]] = {
                      "(feed-forward in zero_sideslip mode, held in bank mode)",
                      _range(0.0, 10.0)),
     "lateral_mode": ("zero_sideslip", "OEI lateral mode: zero_sideslip | bank", {}),
+    "aircraft": (SIM_AIRCRAFT, "JSBSim aircraft: 737-300 (calibrated, shipped) | 737 (JSBSim's "
+                 "stock 737)", {"read_only": True}),
     "follow_advisor": (False, "fly the advised speed and bank", {}),
     "scenario_file": ("", "YAML scenario to play; the node exits at its end", {}),
     "advisor_node": ("/oei_advisor", "the advisor whose objective scenario events set", {}),
@@ -109,8 +117,10 @@ class SimBridgeNode(Node):
         self.rtf = float(p("real_time_factor"))
         if self.rtf < 0:
             raise ValueError("real_time_factor must be >= 0")
+        if p("aircraft") not in AIRCRAFT_CHOICES:
+            raise ValueError(f"aircraft must be one of {AIRCRAFT_CHOICES}")
         self.flight = SimulatedFlight(ic, math.radians(float(p("oei_bank_deg"))),
-                                      p("lateral_mode"))
+                                      p("lateral_mode"), str(p("aircraft")))
         self.publish_period_s = 1.0 / float(p("publish_rate_hz"))
         self.publish_count = 0
         self.sim_start_s = self.flight.time_s
@@ -135,7 +145,7 @@ class SimBridgeNode(Node):
         self.frame_id = str(p("frame_id"))
         self.engine_sides = AIRCRAFT.propulsion.engine_sides
         self.get_logger().info(
-            f"JSBSim 737 at {ic.altitude_m:.0f} m, gross {ic.gross_mass_kg:.0f} kg, "
+            f"JSBSim {p('aircraft')} at {ic.altitude_m:.0f} m, gross {ic.gross_mass_kg:.0f} kg, "
             f"real_time_factor {self.rtf:g}" +
             (f", scenario '{self.scenario.name}'" if self.scenario else ""))
 

@@ -42,7 +42,7 @@ IN_PER_M = 1.0 / 0.0254
 # The one fitted constant of the simulated aircraft: the drag scale on the thesis's polar,
 # least squares on log(S.R) of the four AEO manual rows (thesis Table 21, 60 -> 50 t):
 # tools/make_sim_aircraft.py --fit. See the README, "The simulated 737-300".
-DRAG_SCALE = 0.9993
+DRAG_SCALE = 1.0069
 
 
 @dataclass(frozen=True)
@@ -107,6 +107,16 @@ def _dead_engine_factor(index: int) -> ET.Element:
 def _aerodynamics(aero: ET.Element, model: PerformanceModel, cal: SimCalibration,
                   engine_y_in: list[float]) -> None:
     a = model.aircraft.aero
+    # JSBSim's trim brackets α between these limits; by default -5° to 20°, where the stock
+    # CL table (peak 1.2 at 0.23 rad) has stalled back to 0.68, so a trim needing CL > 0.68
+    # found no sign change and failed ("wdot doesn't appear to be trimmable": 60 t below
+    # M 0.40 at 10,000 ft). Bracket the unstalled branch.
+    limits = ET.Element("alphalimits", unit="RAD")
+    ET.SubElement(limits, "min").text = "-0.09"
+    ET.SubElement(limits, "max").text = "0.23"
+    aero.insert(0, limits)
+    _comment(aero, 0, "alpha limits for JSBSim's trim: -0.09 to 0.23 rad, the CL table's "
+                      "unstalled branch (its peak CL 1.2 is at 0.23 rad)")
     axes = {axis.get("name"): axis for axis in aero.findall("axis")}
     drag = axes["DRAG"]
     k = cal.drag_scale
@@ -331,6 +341,18 @@ def build(jsbsim_root: str | Path, out_dir: str | Path,
     for axis in ("x", "y", "z"):
         ET.SubElement(loc, axis).text = cg.find(axis).text.strip()
     _comment(balance, len(balance) - 1, "payload point mass at the CG: sets the gross mass")
+    # the reference geometry the thesis's coefficients are defined on (Table 2)
+    metrics = fdm.find("metrics")
+    wing = model.aircraft.geometry.wing
+    ft = 0.3048
+    for tag, value, stock, note in (
+            ("wingarea", wing.area_m2 / ft**2, "1171", "thesis Table 2, 105.4 m²"),
+            ("wingspan", wing.span_m / ft, "94.70", "thesis Table 2, 28.88 m"),
+            ("chord", wing.mean_aerodynamic_chord_m / ft, "12.31", "thesis Table 2, MAC 3.41 m")):
+        element = metrics.find(tag)
+        element.text = f" {value:.2f} "
+        _comment(metrics, list(metrics).index(element),
+                 f"{tag}: {note} (the coefficients here are on it); was {stock} ft")
     prop = fdm.find("propulsion")
     engine_y = []
     for engine in prop.findall("engine"):

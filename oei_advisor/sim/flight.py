@@ -7,7 +7,7 @@ import math
 from dataclasses import dataclass, field
 
 from oei_advisor.sim.autopilot import Autopilot, Sensors, Targets, wrap_pi
-from oei_advisor.sim.jsbsim_model import ENGINE_COUNT, InitialConditions, Jsbsim737
+from oei_advisor.sim.jsbsim_model import AIRCRAFT, ENGINE_COUNT, InitialConditions, Jsbsim737
 
 ROLL_OUT_LEAD_RAD = math.radians(4.0)
 
@@ -28,9 +28,10 @@ class SimulatedFlight:
     ic: InitialConditions = field(default_factory=InitialConditions)
     oei_bank_rad: float = math.radians(5.0)
     lateral_mode: str = "zero_sideslip"
+    aircraft: str = AIRCRAFT          # the calibrated 737-300; "737" = JSBSim's stock 737
 
     def __post_init__(self) -> None:
-        self.sim = Jsbsim737(self.ic)
+        self.sim = Jsbsim737(self.ic, aircraft=self.aircraft)
         self.autopilot = Autopilot()
         s = self.sim.state()
         altitude_m = self.sim.autopilot_inputs()[0]

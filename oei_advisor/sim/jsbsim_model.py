@@ -13,10 +13,14 @@ restarts the engine.
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import math
 import os
+import sys
 import tempfile
 import xml.etree.ElementTree as ET
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -98,6 +102,23 @@ def prepare_aircraft_dir(workdir: str | Path | None = None, aircraft: str = AIRC
     return base / "aircraft"
 
 
+_LIBC = ctypes.CDLL(None)
+
+
+@contextlib.contextmanager
+def _stdout_to_stderr() -> Iterator[None]:
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        os.dup2(2, 1)
+        yield
+    finally:
+        sys.stdout.flush()
+        _LIBC.fflush(None)       # JSBSim's std::cout writes through C stdio: flush it here
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 @dataclass(frozen=True)
 class InitialConditions:
     altitude_m: float = 3048.0
@@ -154,13 +175,16 @@ class Jsbsim737:
         self.aircraft = aircraft
         self.aircraft_path = prepare_aircraft_dir(workdir, aircraft, source)
         root = jsbsim.get_default_root_dir()
-        # JSBSim prints its banner to stdout; keep it quiet
-        self.fdm = jsbsim.FGFDMExec(None)
-        self.fdm.set_debug_level(0)
-        self.fdm.set_aircraft_path(str(self.aircraft_path))
-        self.fdm.set_engine_path(os.path.join(root, "engine"))
-        self.fdm.set_systems_path(os.path.join(root, "systems"))
-        if not self.fdm.load_model(aircraft):
+        # JSBSim prints its banner and load messages on the C stdout, which would corrupt a
+        # tool's JSON output: send them to stderr while it loads
+        with _stdout_to_stderr():
+            self.fdm = jsbsim.FGFDMExec(None)
+            self.fdm.set_debug_level(0)
+            self.fdm.set_aircraft_path(str(self.aircraft_path))
+            self.fdm.set_engine_path(os.path.join(root, "engine"))
+            self.fdm.set_systems_path(os.path.join(root, "systems"))
+            loaded = self.fdm.load_model(aircraft)
+        if not loaded:
             raise RuntimeError(f"JSBSim could not load the {aircraft}")
         self.dt_s = self.fdm.get_delta_t()
         self.failed = [False] * ENGINE_COUNT
@@ -216,7 +240,8 @@ class Jsbsim737:
 
     def trim(self) -> None:
         """JSBSim's steady-level trim (simple trim), keeping the failed engines failed."""
-        self.fdm["simulation/do_simple_trim"] = 1
+        with _stdout_to_stderr():          # a failed trim explains itself on the C stdout
+            self.fdm["simulation/do_simple_trim"] = 1
         # JSBSim's trim can clear a stopped engine's fuel cutoff (a probe: failed, stepped,
         # trimmed, the dead engine then burned its idle flow, 359 kg/h): apply it again
         for index, failed in enumerate(self.failed):

@@ -65,8 +65,9 @@ class SteadyFlight:
         cannot hold it)."""
         ic = InitialConditions(altitude_m=altitude_m, mach=mach, gross_mass_kg=gross_mass_kg,
                                fuel_mass_kg=min(self.fuel_mass_kg, gross_mass_kg * 0.2))
-        if self._sim is None:
-            self._sim = Jsbsim737(ic, aircraft=self.aircraft, source=self.source)
+        if self._sim is None:        # created at a condition it trims at; then set up per point
+            self._sim = Jsbsim737(InitialConditions(), aircraft=self.aircraft,
+                                  source=self.source)
         sim = self._sim
         for i in range(len(sim.failed)):
             if sim.failed[i]:

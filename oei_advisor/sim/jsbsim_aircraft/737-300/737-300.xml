@@ -22,9 +22,12 @@
       </note>
   </fileheader>
   <metrics>
-    <wingarea unit="FT2"> 1171.00 </wingarea>
-    <wingspan unit="FT">    94.70 </wingspan>
-    <chord unit="FT">       12.31 </chord>
+    <!-- oei_advisor: wingarea: thesis Table 2, 105.4 m² (the coefficients here are on it); was 1171 ft -->
+    <wingarea unit="FT2"> 1134.52 </wingarea>
+    <!-- oei_advisor: wingspan: thesis Table 2, 28.88 m (the coefficients here are on it); was 94.70 ft -->
+    <wingspan unit="FT"> 94.75 </wingspan>
+    <!-- oei_advisor: chord: thesis Table 2, MAC 3.41 m (the coefficients here are on it); was 12.31 ft -->
+    <chord unit="FT"> 11.19 </chord>
     <htailarea unit="FT2"> 348.00 </htailarea>
     <htailarm unit="FT">    48.04 </htailarm>
     <vtailarea unit="FT2"> 297.00 </vtailarea>
@@ -449,6 +452,11 @@
     </channel>
   </flight_control>
   <aerodynamics>
+    <!-- oei_advisor: alpha limits for JSBSim's trim: -0.09 to 0.23 rad, the CL table's unstalled branch (its peak CL 1.2 is at 0.23 rad) -->
+    <alphalimits unit="RAD">
+      <min>-0.09</min>
+      <max>0.23</max>
+    </alphalimits>
     <function name="aero/function/kCDge">
       <description>Change_in_drag_due_to_ground_effect</description>
       <table>
@@ -509,13 +517,13 @@
       </table>
     </function>
     <axis name="DRAG">
-      <!-- oei_advisor: CD0 = 0.016 (thesis Table 9, clean) x drag scale 0.9993 (fitted on thesis Table 21, the manual's AEO rows); was 0.021 rising with |alpha| to 0.042 at 0.26 rad -->
+      <!-- oei_advisor: CD0 = 0.016 (thesis Table 9, clean) x drag scale 1.0069 (fitted on thesis Table 21, the manual's AEO rows); was 0.021 rising with |alpha| to 0.042 at 0.26 rad -->
       <function name="aero/coefficient/CD0">
         <description>Drag_at_zero_lift</description>
         <product>
           <property>aero/qbar-psf</property>
           <property>metrics/Sw-sqft</property>
-          <value>0.9993</value>
+          <value>1.0069</value>
           <table>
             <independentVar>aero/alpha-rad</independentVar>
             <tableData>
@@ -536,7 +544,7 @@
           <property>metrics/Sw-sqft</property>
           <property>aero/cl-squared</property>
           <property>aero/function/kCDge</property>
-          <value>0.0475667</value>
+          <value>0.0479284</value>
         </product>
       </function>
       <!-- oei_advisor: compressibility drag: Lock's 20 (M - Mcrit)^4 with Korn's Mdd(CL), Mdd 0.7795 at CL 0.5 (the corrected model's, fitted on Table 21) x drag scale; was 0 below M 0.79 -->
@@ -545,7 +553,7 @@
         <product>
           <property>aero/qbar-psf</property>
           <property>metrics/Sw-sqft</property>
-          <value>19.986</value>
+          <value>20.138</value>
           <pow>
             <max>
               <value>0</value>
