@@ -1,13 +1,15 @@
 # The README's demo: AEO cruise at 10,000 ft, the right engine shut down on purpose to loiter,
 # the advised endurance speed and bank flown, a left and a right turn, the objective switched
-# to range, the end.
+# to range, the end. Timed so that each leg settles before it is compared: the slow-down to
+# the endurance speed (the autothrottle slews at 0.2 m/s²) is over by about 250 s, and on one
+# engine the acceleration to the best-range speed takes some 900 s (a few kN to spare).
 name: demo_mission
 initial: {altitude_ft: 10000, mach: 0.45, heading_deg: 90, gross_mass_kg: 60000, fuel_mass_kg: 10000}
 events:
   - {t_s: 60, fail_engine: right}
   - {t_s: 62, set_objective: endurance}
   - {t_s: 65, follow_advisor: true}
-  - {t_s: 220, turn: {heading_change_deg: -180, bank_deg: 20}}
-  - {t_s: 350, turn: {heading_change_deg: 180, bank_deg: 20}}
-  - {t_s: 480, set_objective: range}
-  - {t_s: 620, end: true}
+  - {t_s: 420, turn: {heading_change_deg: -180, bank_deg: 20}}
+  - {t_s: 600, turn: {heading_change_deg: 180, bank_deg: 20}}
+  - {t_s: 780, set_objective: range}
+  - {t_s: 1800, end: true}

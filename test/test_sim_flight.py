@@ -94,7 +94,13 @@ def test_autopilot_trim_against_advisor_trim(failure_run) -> None:
           f"{math.degrees(aileron):+.2f}° vs {math.degrees(float(lf.aileron_rad)):+.2f}°, bank "
           f"{math.degrees(bank):+.2f}° vs {math.degrees(float(lf.bank_rad)):+.2f}°, fuel flow "
           f"{ff:.3f} vs {float(lf.fuel_flow_kgps):.3f} kg/s (x{ratio:.2f})")
-    assert 1.0 < ratio < 1.6          # JSBSim burns more than the calibrated model
+    # the calibrated 737-300 (issue 13), flown by the autopilot rather than trimmed: its fuel
+    # flow within 3 % of the model's (the stock 737 burned 34-46 % more), the trim within the
+    # issue's bounds (rudder ±25 %, aileron ±50 % or ±0.5°, bank ±0.5°)
+    assert ratio == pytest.approx(1.0, abs=0.03)
+    assert float(lf.rudder_rad) == pytest.approx(rudder, rel=0.25)
+    assert abs(float(lf.aileron_rad) - aileron) <= max(0.5 * abs(aileron), math.radians(0.5))
+    assert abs(float(lf.bank_rad) - bank) <= math.radians(0.5)
 
 
 @pytest.mark.parametrize("change_deg", [-180.0, 180.0])
@@ -106,7 +112,9 @@ def test_turns_complete(change_deg: float) -> None:
     start = flight.sim.state().heading_rad
     h0 = flight.targets.altitude_m
     flight.start_turn(math.radians(change_deg), math.radians(20.0))
-    states = fly(flight, 140.0)
+    # 140 s at 20° bank, 148 m/s: the turn toward the live engine is slower (the rudder's side
+    # force, at zero sideslip, opposes the turn), so it rolls out later
+    states = fly(flight, 180.0)
     assert not flight.turning
     banks = [math.degrees(s.roll_rad) for s in states[:60]]
     assert max(abs(b) for b in banks) == pytest.approx(20.0, abs=3.0)

@@ -3,7 +3,7 @@ the right engine shut down to loiter, the advised endurance speed and bank flown
 right turn, the objective switched to range) with the sim bridge, the advisor and the recorder
 as separate ROS 2 processes, shows a live panel, then prints a summary and writes a report.
 
-    oei-demo [--out out/demo] [--rtf 8] [--scenario FILE] [--no-panel]
+    oei-demo [--out out/demo] [--rtf 12] [--scenario FILE] [--no-panel]
 """
 
 from __future__ import annotations
@@ -140,7 +140,7 @@ def build_parser() -> argparse.ArgumentParser:
                     "ROS 2 processes; show a live panel, print a summary and write a report.")
     p.add_argument("--out", default="out/demo",
                    help="The folder for the bag (mission_bag/) and the report (report/).")
-    p.add_argument("--rtf", type=float, default=8.0,
+    p.add_argument("--rtf", type=float, default=12.0,
                    help="Sim time per wall second (0: as fast as possible).")
     p.add_argument("--scenario", default=str(DEFAULT_SCENARIO), help="The scenario to fly.")
     p.add_argument("--no-panel", action="store_true",

@@ -20,7 +20,7 @@ from pathlib import Path
 
 # /clock is not recorded: the player regenerates it from the log times (oei-play --clock)
 RECORDED_TOPICS = ("/air_data", "/engine_state", "/sim/control_surfaces", "/advisor/speed",
-                   "/advisor/trim", "/advisor/turn", "/diagnostics")
+                   "/advisor/trim", "/advisor/turn", "/diagnostics", "/sim/scenario_origin")
 DISCOVERY_WAIT_S = 2.0
 
 

@@ -38,6 +38,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Header
 
 from oei_advisor.aircraft.loader import load_aircraft
 from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
@@ -63,6 +64,7 @@ LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 AIRCRAFT = load_aircraft()
 OEI_BANK_DEG = math.degrees(AIRCRAFT.limits.bank_toward_live_engine_rad)
 SPIN_EVERY_PUBLISHES = 5
+ORIGIN_EVERY_PUBLISHES = 50
 
 def _range(lo: float, hi: float) -> dict:
     return {"floating_point_range": [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]}
@@ -133,6 +135,12 @@ class SimBridgeNode(Node):
         self.pub_eng = self.create_publisher(EngineState, "engine_state", SENSOR_QOS)
         self.pub_ctl = self.create_publisher(ControlSurfaces, "sim/control_surfaces", SENSOR_QOS)
         self.pub_clock = self.create_publisher(Clock, "/clock", 10)
+        # the scenario's clock: its t = 0 as a stamp (latched), so a bag times its events on
+        # the scenario's clock rather than from whichever sample the recorder caught first
+        self.pub_origin = self.create_publisher(Header, "sim/scenario_origin", LATCHED_QOS)
+        self.origin = Header(frame_id=self.scenario.name if self.scenario else "")
+        self.origin.stamp = s_to_stamp(self.epoch_s)
+        self.pub_origin.publish(self.origin)
         self.create_service(SetEngineFailure, "sim/set_engine_failure", self._on_set_failure)
         self.create_subscription(SpeedAdvisory, "advisor/speed", self._on_speed, LATCHED_QOS)
         self.create_subscription(TrimAdvisory, "advisor/trim", self._on_trim, LATCHED_QOS)
@@ -200,6 +208,10 @@ class SimBridgeNode(Node):
         """The sample as the (possibly faulty) sensors report it, then the controls."""
         now = self.stamp()
         self.pub_clock.publish(Clock(clock=s_to_stamp(now)))
+        if self.publish_count % ORIGIN_EVERY_PUBLISHES == 1:
+            # again every 50 samples (1 s at 50 Hz): a recorder that subscribed before it saw the
+            # publisher as latched (a race in discovery) would otherwise never get it
+            self.pub_origin.publish(self.origin)
         air, eng = self.faults.apply(self.flight.time_s, air_data_sample(s, now),
                                      engine_state_sample(s, now, self.engine_sides))
         if air is not None:

@@ -12,7 +12,6 @@ from typing import Any
 import numpy as np
 
 from oei_advisor.advisor.core import Validity
-from oei_advisor.aircraft.loader import load_aircraft, reserve_fuel_kg
 from oei_advisor.bag.completeness import completeness
 from oei_advisor.perf.cruise import Objective
 from oei_advisor.timebase import stamp_to_s
@@ -23,21 +22,49 @@ SIDE_NAMES = {0: "LEFT", 1: "RIGHT", 2: "EITHER", 3: "NONE"}
 INVALID = Validity.INVALID.value
 
 
+# A leg's speed has settled once it stays within ±SETTLE_BAND_MPS (2 kt) of its own mean for the
+# rest of the leg, and at least SETTLE_MIN_S of the leg are left: only that part is compared.
+SETTLE_BAND_MPS = 1.0
+SETTLE_MIN_S = 30.0
+# ... and neither gaining speed nor height: at 60 t, 36 kN of drag, 0.005 m/s² is 0.8 % of it
+# and 0.1 m/s of climb 1.4 %
+STEADY_ACCELERATION_MPS2 = 0.005
+STEADY_CLIMB_MPS = 0.1
+ALTITUDE_TOLERANCE_M = 40.0 * FT_TO_M      # the README's claim: held within 40 ft when steady
+# the steady part of a turn: |bank| within this of the turn's median |bank| (rolling in and
+# out excluded: the peaks of rudder and aileron come from there)
+STEADY_TURN_BANK_RAD = math.radians(1.5)
+TURN_BANK_RAD = math.radians(10.0)
+
+
 @dataclass
 class Window:
+    """One leg, compared over its settled part only."""
+
     name: str
     start_s: float
     end_s: float
+    settled_from_s: float = float("nan")     # NaN: the speed never settled in the leg
+    end_tas_mps: float = float("nan")        # the flown speed at the leg's end
+    end_acceleration_mps2: float = float("nan")   # over the leg's last 30 s
     advised_tas_mps: float = float("nan")
     flown_tas_mps: float = float("nan")
-    predicted_endurance_s: float = float("nan")
-    achieved_endurance_s: float = float("nan")
+    target_altitude_m: float = float("nan")
+    mean_altitude_m: float = float("nan")
+    max_altitude_error_m: float = float("nan")
+    predicted_burn_kg: float = float("nan")      # the advisories' fuel flow (x perf factor)
+    model_burn_kg: float = float("nan")          # the same without the perf factor
+    measured_burn_kg: float = float("nan")       # fuel on board at the start less at the end
     predicted_sr_mpkg: float = float("nan")
     achieved_sr_mpkg: float = float("nan")
     advised_rudder_rad: float = float("nan")
     used_rudder_rad: float = float("nan")
     advised_aileron_rad: float = float("nan")
     used_aileron_rad: float = float("nan")
+
+    @property
+    def settled(self) -> bool:
+        return math.isfinite(self.settled_from_s)
 
     @property
     def speed_error_kt(self) -> float:
@@ -49,7 +76,11 @@ class TurnRecord:
     side: str
     start_s: float
     end_s: float
-    max_rudder_rad: float
+    steady_s: float                  # time spent at the steady bank
+    bank_rad: float                  # mean |bank| in the steady part
+    mean_rudder_rad: float           # steady part (the verdict's figures)
+    mean_aileron_rad: float
+    max_rudder_rad: float            # whole turn, rolling in and out included
     max_aileron_rad: float
     altitude_change_m: float
 
@@ -57,19 +88,21 @@ class TurnRecord:
 @dataclass
 class MissionSummary:
     duration_s: float
+    clock: str = "scenario"          # what the times are measured on
     failure_s: float = float("nan")
     detection_delay_s: float = float("nan")       # input time: failure sample -> advisory inputs
     detection_publish_lag_s: float = float("nan") # that advisory's computed_at - its inputs
     range_switch_s: float = float("nan")
     perf_factor_range_leg_change: float = float("nan")   # largest |change| after the switch
     advised_turn_side: str = ""
+    advised_turn_reason: str = ""
     windows: list[Window] = field(default_factory=list)
     turns: list[TurnRecord] = field(default_factory=list)
     turn_verdict: str = ""
     perf_factor_final: float = float("nan")
     invalid_advisories: int = 0
     input_completeness: str = ""      # what the recording lost, in words
-    # time series for the plots (sim seconds from the first input)
+    # time series for the plots (seconds on the summary's clock)
     series: dict[str, np.ndarray] = field(default_factory=dict)
 
 
@@ -81,8 +114,9 @@ def _mean(values: list[float]) -> float:
 @dataclass(frozen=True)
 class MissionData:
     """A mission's messages by topic (decoded, in log-time order): air_data, engine_state,
-    sim/control_surfaces and the three advisories. Anything with the messages' fields will do:
-    this module imports no ROS."""
+    sim/control_surfaces, the three advisories and, when the bag has it, the sim's scenario
+    origin (a header stamped with the scenario's t = 0). Anything with the messages' fields
+    will do: this module imports no ROS."""
 
     air: list[Any]
     eng: list[Any]
@@ -90,32 +124,34 @@ class MissionData:
     spd: list[Any]
     trim: list[Any]
     turn: list[Any]
+    origin: list[Any] = field(default_factory=list)
 
 
 def analyse_mission(data: MissionData, bag_path: str | Path = "",
                     endurance_window_s: tuple[float, float] | None = None,
-                    range_window_s: float = 80.0,
                     reserve_fraction: float | None = None) -> MissionSummary:
-    """What the mission's bag says, in named steps. The achieved endurance is the fuel above
-    the advisor's reserve (:func:`oei_advisor.aircraft.loader.reserve_fuel_kg`) over the
-    measured fuel flow."""
+    """What the mission's bag says, in named steps. Times are on the scenario's clock when the
+    bag holds its origin (``/sim/scenario_origin``), else from the first air_data sample."""
     if not data.air or not data.eng:
         raise ValueError(f"{bag_path}: no air_data / engine_state to analyse")
-    t0 = stamp_to_s(data.air[0].header.stamp)
-    clock = _Clock(t0)
+    first = stamp_to_s(data.air[0].header.stamp)
+    if data.origin:
+        clock, name = _Clock(stamp_to_s(data.origin[-1].stamp)), "scenario"
+    else:
+        clock, name = _Clock(first), "first sample (the bag has no scenario origin)"
     t_air = np.array([clock(a) for a in data.air])
-    summary = MissionSummary(duration_s=float(t_air[-1]))
+    summary = MissionSummary(duration_s=float(t_air[-1]), clock=name)
     summary.input_completeness = completeness(
-        bag_path, "/air_data", t_air + t0).describe()
+        bag_path, "/air_data", t_air + clock.t0).describe()
     _failure_and_detection(summary, data, clock)
     _range_switch(summary, data, clock)
     _advisory_figures(summary, data)
     roll = np.array([a.roll_rad for a in data.air])
-    turning = np.abs(roll) > math.radians(10)
+    turning = np.abs(roll) > TURN_BANK_RAD
     first_turn = float(t_air[np.argmax(turning)]) if turning.any() else summary.duration_s
-    reserve_kg = reserve_fuel_kg(load_aircraft().mass, reserve_fraction)
-    summary.windows = [_window_figures(w, data, clock, reserve_kg) for w in
-                       _windows(summary, first_turn, endurance_window_s, range_window_s)]
+    del reserve_fraction   # the burn comparison needs no reserve (kept for the callers)
+    summary.windows = [_window_figures(w, data, clock, t_air) for w in
+                       _windows(summary, first_turn, endurance_window_s)]
     summary.turns = _turns(data, clock, t_air, roll, turning)
     summary.turn_verdict = _turn_verdict(summary)
     summary.series = _series(data, clock, t_air, roll)
@@ -123,7 +159,7 @@ def analyse_mission(data: MissionData, bag_path: str | Path = "",
 
 
 class _Clock:
-    """Seconds of a message's header stamp from the first air_data sample."""
+    """Seconds of a message's header stamp from the clock's origin."""
 
     def __init__(self, t0: float) -> None:
         self.t0 = t0
@@ -162,33 +198,88 @@ def _range_switch(summary: MissionSummary, data: MissionData, ts: _Clock) -> Non
 
 
 def _advisory_figures(summary: MissionSummary, data: MissionData) -> None:
-    sides = [SIDE_NAMES[t.preferred_side] for t in data.turn
-             if t.status.validity != INVALID and t.preferred_side in (0, 1)]
+    usable = [t for t in data.turn if t.status.validity != INVALID and t.preferred_side in (0, 1)]
+    sides = [SIDE_NAMES[t.preferred_side] for t in usable]
     if sides:
         summary.advised_turn_side = max(set(sides), key=sides.count)
+        summary.advised_turn_reason = next(t.reason for t in reversed(usable)
+                                           if SIDE_NAMES[t.preferred_side] ==
+                                           summary.advised_turn_side)
     summary.invalid_advisories = sum(1 for s in data.spd if s.status.validity == INVALID)
     summary.perf_factor_final = data.spd[-1].perf_factor if data.spd else float("nan")
 
 
 def _windows(summary: MissionSummary, first_turn: float,
-             endurance_window_s: tuple[float, float] | None, range_window_s: float
-             ) -> list[Window]:
-    """The settled endurance leg (70 s after the failure to before the first turn or the
-    switch to range) and the final leg."""
+             endurance_window_s: tuple[float, float] | None) -> list[Window]:
+    """The endurance leg (the failure to before the first turn or the switch to range) and
+    the range leg (the switch to the end); each is compared over its settled part."""
     if endurance_window_s is None and math.isfinite(summary.failure_s):
         end = min(first_turn, summary.range_switch_s) if math.isfinite(
             summary.range_switch_s) else first_turn
-        endurance_window_s = (summary.failure_s + 70.0, end - 5.0)
+        endurance_window_s = (summary.failure_s, end - 5.0)
     windows = []
     if endurance_window_s and endurance_window_s[1] > endurance_window_s[0]:
         windows.append(Window("endurance leg", *endurance_window_s))
-    windows.append(Window("final leg", summary.duration_s - range_window_s, summary.duration_s))
+    if math.isfinite(summary.range_switch_s):
+        windows.append(Window("range leg", summary.range_switch_s, summary.duration_s))
     return windows
 
 
-def _window_figures(w: Window, data: MissionData, ts: _Clock, reserve_kg: float) -> Window:
-    """Flown against advised in one window: speed, endurance, specific range, controls."""
-    inside = lambda m: w.start_s <= ts(m) <= w.end_s  # noqa: E731
+def settled_from(t_s: np.ndarray, tas_mps: np.ndarray, altitude_m: np.ndarray | None = None,
+                 band_mps: float = SETTLE_BAND_MPS, min_s: float = SETTLE_MIN_S,
+                 step_s: float = 1.0) -> float:
+    """The earliest time from which the flight is steady to the end of the leg (at least
+    ``min_s`` of it): the speed within ±band of its mean, and neither gaining speed nor height
+    on average (``STEADY_ACCELERATION_MPS2``, ``STEADY_CLIMB_MPS``: the energy the model does
+    not see under about 2 % of the drag, or the burn comparison would charge it to the model).
+    NaN if never."""
+    if len(t_s) < 2:
+        return float("nan")
+    hi = np.maximum.accumulate(tas_mps[::-1])[::-1]
+    lo = np.minimum.accumulate(tas_mps[::-1])[::-1]
+    ok = (hi - lo <= 2.0 * band_mps) & (t_s[-1] - t_s >= min_s)
+    # candidate starts a step apart (a fit per sample would cost seconds on a long leg)
+    grid = np.searchsorted(t_s, np.arange(t_s[0], t_s[-1], step_s))
+    for i in grid[ok[grid]]:
+        rest = slice(i, None)
+        span = t_s[-1] - t_s[i]
+        accel = float(np.polyfit(t_s[rest] - t_s[i], tas_mps[rest], 1)[0])
+        climb = (altitude_m[-1] - altitude_m[i]) / span if altitude_m is not None else 0.0
+        if abs(accel) <= STEADY_ACCELERATION_MPS2 and abs(climb) <= STEADY_CLIMB_MPS:
+            return float(t_s[i])
+    return float("nan")
+
+
+def _held_altitude_m(data: MissionData, ts: _Clock) -> float:
+    """The altitude the flight was holding: the median over the samples before the first
+    engine went out (the scenario's cruise altitude as the autopilot holds it), or over all."""
+    down = next((ts(e) for e in data.eng if any(not s.running for s in e.engines)), math.inf)
+    before = [a.pressure_altitude_m for a in data.air if ts(a) < down] or \
+        [a.pressure_altitude_m for a in data.air]
+    return float(np.median(before))
+
+
+def _window_figures(w: Window, data: MissionData, ts: _Clock, t_air: np.ndarray) -> Window:
+    """Flown against advised over the leg's settled part: speed, altitude, fuel burnt,
+    specific range, controls."""
+    in_leg = (t_air >= w.start_s) & (t_air <= w.end_s)
+    t_leg = t_air[in_leg]
+    if t_leg.size < 2:
+        return w
+    tas_leg = np.array([a.true_airspeed_mps for a, k in zip(data.air, in_leg, strict=True)
+                        if k])
+    w.end_tas_mps = float(tas_leg[-1])
+    last = t_leg >= t_leg[-1] - 30.0
+    if last.sum() >= 2:
+        w.end_acceleration_mps2 = float(np.polyfit(t_leg[last], tas_leg[last], 1)[0])
+    alt_leg = np.array([a.pressure_altitude_m for a, k in zip(data.air, in_leg, strict=True)
+                        if k])
+    w.settled_from_s = settled_from(t_leg, tas_leg, alt_leg)
+    w.target_altitude_m = _held_altitude_m(data, ts)
+    if not w.settled:
+        return w
+    t0, t1 = w.settled_from_s, w.end_s
+    inside = lambda m: t0 <= ts(m) <= t1  # noqa: E731
     a_w = [a for a in data.air if inside(a)]
     e_w = [e for e in data.eng if inside(e)]
     s_w = [s for s in data.spd if inside(s) and s.status.validity != INVALID]
@@ -196,19 +287,28 @@ def _window_figures(w: Window, data: MissionData, ts: _Clock, reserve_kg: float)
     c_w = [c for c in data.ctl if inside(c)]
     w.flown_tas_mps = _mean([a.true_airspeed_mps for a in a_w])
     w.advised_tas_mps = _mean([s.target_tas_mps for s in s_w])
-    # predicted (model x perf factor) and achieved (measured burn) at the window's end:
-    # the endurance on the fuel then left above the reserve, and the specific range
-    ff = _mean([sum(x.fuel_flow_kgps for x in e.engines) for e in e_w])
-    usable = _mean([e.fuel_mass_kg for e in e_w[-1:]]) - reserve_kg
-    w.achieved_endurance_s = usable / ff if ff > 0 else float("nan")
-    w.achieved_sr_mpkg = w.flown_tas_mps / ff if ff > 0 else float("nan")
-    endurance = Objective.ENDURANCE.value
-    last = s_w[-1:]
-    w.predicted_endurance_s = _mean([s.best_endurance_endurance_s if s.objective == endurance
-                                     else s.best_range_endurance_s for s in last])
-    w.predicted_sr_mpkg = _mean([s.best_endurance_specific_range_mpkg
-                                 if s.objective == endurance
-                                 else s.best_range_specific_range_mpkg for s in last])
+    alt = np.array([a.pressure_altitude_m for a in a_w])
+    w.mean_altitude_m = float(alt.mean())
+    w.max_altitude_error_m = float(np.max(np.abs(alt - w.target_altitude_m)))
+    # like for like: the fuel the advisories said the leg would burn at their objective's
+    # speed (their fuel flow integrated over the leg) against the fuel it did burn
+    if e_w and s_w:
+        w.measured_burn_kg = e_w[0].fuel_mass_kg - e_w[-1].fuel_mass_kg
+        endurance = Objective.ENDURANCE.value
+        flow = np.array([s.best_endurance_fuel_flow_kgps if s.objective == endurance
+                         else s.best_range_fuel_flow_kgps for s in s_w])
+        factor = np.array([s.perf_factor for s in s_w])
+        t_s = np.array([ts(s) for s in s_w])
+        edges = np.concatenate(([ts(e_w[0])], 0.5 * (t_s[1:] + t_s[:-1]), [ts(e_w[-1])]))
+        dt = np.diff(edges)
+        w.predicted_burn_kg = float(np.sum(flow * dt))
+        w.model_burn_kg = float(np.sum(flow / factor * dt))
+        w.predicted_sr_mpkg = _mean([s.best_endurance_specific_range_mpkg
+                                     if s.objective == endurance
+                                     else s.best_range_specific_range_mpkg for s in s_w])
+        span = ts(e_w[-1]) - ts(e_w[0])
+        if w.measured_burn_kg > 0:
+            w.achieved_sr_mpkg = w.flown_tas_mps * span / w.measured_burn_kg
     w.advised_rudder_rad = _mean([t.present.rudder_rad for t in t_w])
     w.advised_aileron_rad = _mean([t.present.aileron_rad for t in t_w])
     w.used_rudder_rad = _mean([c.rudder_rad for c in c_w])
@@ -218,44 +318,70 @@ def _window_figures(w: Window, data: MissionData, ts: _Clock, reserve_kg: float)
 
 def _turns(data: MissionData, ts: _Clock, t_air: np.ndarray, roll: np.ndarray,
            turning: np.ndarray) -> list[TurnRecord]:
-    """Each turn as flown (|bank| > 10°): its side, time, peak controls, altitude change."""
+    """Each turn as flown (|bank| > 10°): its side, the steady part's mean controls (at the
+    turn's own bank), the peaks over the whole turn, the altitude change."""
     edges = np.flatnonzero(np.diff(turning.astype(int)))
     records = []
+    t_ctl = np.array([ts(c) for c in data.ctl])
+    rudder = np.array([c.rudder_rad for c in data.ctl])
+    aileron = np.array([c.aileron_rad for c in data.ctl])
     for i0 in [i + 1 for i in edges if turning[i + 1]]:
         i1 = i0 + int(np.argmax(~turning[i0:])) if (~turning[i0:]).any() else len(data.air) - 1
-        seg_t = (t_air[i0], t_air[i1])
-        c_seg = [c for c in data.ctl if seg_t[0] <= ts(c) <= seg_t[1]]
-        side = "LEFT" if roll[i0:i1].mean() < 0 else "RIGHT"
+        seg = slice(i0, i1)
+        bank = np.abs(roll[seg])
+        steady = np.abs(bank - np.median(bank)) <= STEADY_TURN_BANK_RAD
+        t_steady = t_air[seg][steady]
+        in_turn = (t_ctl >= t_air[i0]) & (t_ctl <= t_air[i1])
+        in_steady = np.zeros_like(in_turn)
+        if t_steady.size:
+            # the control samples nearest in time to a steady air-data sample
+            near = np.searchsorted(t_steady, t_ctl).clip(0, t_steady.size - 1)
+            in_steady = in_turn & (np.abs(t_steady[near] - t_ctl) <= 0.06)
+        side = "LEFT" if roll[seg].mean() < 0 else "RIGHT"
+        mean_or_nan = lambda x, k: float(np.mean(x[k])) if k.any() else float("nan")  # noqa
         records.append(TurnRecord(
-            side, float(seg_t[0]), float(seg_t[1]),
-            max((abs(c.rudder_rad) for c in c_seg), default=float("nan")),
-            max((abs(c.aileron_rad) for c in c_seg), default=float("nan")),
+            side, float(t_air[i0]), float(t_air[i1]),
+            float(steady.sum() * np.median(np.diff(t_air))) if t_air.size > 1 else 0.0,
+            float(bank[steady].mean()) if steady.any() else float("nan"),
+            mean_or_nan(rudder, in_steady), mean_or_nan(aileron, in_steady),
+            float(np.max(np.abs(rudder[in_turn]))) if in_turn.any() else float("nan"),
+            float(np.max(np.abs(aileron[in_turn]))) if in_turn.any() else float("nan"),
             data.air[i1].pressure_altitude_m - data.air[i0].pressure_altitude_m))
     return records
 
 
 def _turn_verdict(summary: MissionSummary) -> str:
+    """The advised side (the thesis's banked-Vmca criterion) beside what the steady turns
+    needed (means at the set bank, not the peaks of rolling in and out)."""
     by_side = {t.side: t for t in summary.turns}
     if "LEFT" not in by_side or "RIGHT" not in by_side:
         return ""
     left, right = by_side["LEFT"], by_side["RIGHT"]
-    easier = "LEFT" if left.max_aileron_rad + left.max_rudder_rad < \
-        right.max_aileron_rad + right.max_rudder_rad else "RIGHT"
-    return (f"advised {summary.advised_turn_side or '?'}; as flown, the {easier} turn needed "
-            f"less control (rudder {math.degrees(by_side[easier].max_rudder_rad):.1f}°, aileron "
-            f"{math.degrees(by_side[easier].max_aileron_rad):.1f}° at most)")
+    if not (math.isfinite(left.mean_rudder_rad) and math.isfinite(right.mean_rudder_rad)):
+        return f"advised {summary.advised_turn_side or '?'}; no steady part in the turns"
+    easier = "LEFT" if abs(left.mean_rudder_rad) < abs(right.mean_rudder_rad) else "RIGHT"
+    harder = "RIGHT" if easier == "LEFT" else "LEFT"
+    advised = summary.advised_turn_side or "?"
+    figures = (f"in the steady turns the {easier} turn needed less rudder (mean "
+               f"{math.degrees(abs(by_side[easier].mean_rudder_rad)):.2f}° vs "
+               f"{math.degrees(abs(by_side[harder].mean_rudder_rad)):.2f}°)")
+    if easier == advised:
+        return f"advised {advised} (banked Vmca, §6.5.3); {figures}: the two criteria agree"
+    return (f"advised {advised} (banked Vmca, §6.5.3); {figures}: the criteria differ, and the "
+            f"advice follows the minimum control speed at the bank, which a steady turn's "
+            f"rudder does not measure")
 
 
 def _series(data: MissionData, ts: _Clock, t_air: np.ndarray, roll: np.ndarray
             ) -> dict[str, np.ndarray]:
-    """The time series for the plots (sim seconds from the first input)."""
+    """The time series for the plots (seconds on the summary's clock)."""
     spd, trim, ctl = data.spd, data.trim, data.ctl
     return {
         "t_s": t_air,
         "altitude_m": np.array([a.pressure_altitude_m for a in data.air]),
         "tas_mps": np.array([a.true_airspeed_mps for a in data.air]),
         "roll_rad": roll,
-        "adv_t_s": np.array([stamp_to_s(s.computed_at) - ts.t0 for s in spd]),
+        "adv_t_s": np.array([ts(s) for s in spd]),
         "target_tas_mps": np.array([s.target_tas_mps for s in spd]),
         "best_endurance_tas_mps": np.array([s.best_endurance_tas_mps for s in spd]),
         "best_range_tas_mps": np.array([s.best_range_tas_mps for s in spd]),
@@ -269,23 +395,49 @@ def _series(data: MissionData, ts: _Clock, t_air: np.ndarray, roll: np.ndarray
     }
 
 
+def _events(s: MissionSummary) -> list[tuple[float, str]]:
+    """What the plots mark: the failure, each turn, the switch to range."""
+    out = [(s.failure_s, "engine out")] if math.isfinite(s.failure_s) else []
+    out += [(t.start_s, f"{t.side.lower()} turn") for t in s.turns]
+    if math.isfinite(s.range_switch_s):
+        out.append((s.range_switch_s, "objective: range"))
+    return out
+
+
 def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
     rows = [("mission length", f"{s.duration_s:.0f} s sim time"),
+            ("times measured on", f"the {s.clock} clock"),
             ("engine shut down at", f"{s.failure_s:.1f} s"),
             ("advisor saw it after", f"{s.detection_delay_s:.2f} s of input time (published "
                                      f"{s.detection_publish_lag_s:.2f} s later)"),
+            ("objective switched to range at", f"{s.range_switch_s:.1f} s"),
             ("inputs recorded", s.input_completeness),
             ("advised turn side", s.advised_turn_side or "—"),
             ("perf factor at the end", f"{s.perf_factor_final:.3f}"),
             ("invalid advisories", str(s.invalid_advisories))]
     for w in s.windows:
         p = w.name
+        if not w.settled:
+            rows.append((f"{p}: not compared",
+                         f"the speed never settled ({SETTLE_BAND_MPS / KT * 2:.0f} kt band, "
+                         f"{SETTLE_MIN_S:.0f} s): {w.end_tas_mps / KT:.0f} kt at its end, "
+                         f"changing {w.end_acceleration_mps2:+.3f} m/s² "
+                         f"(from {w.start_s:.0f} s to {w.end_s:.0f} s)"))
+            continue
         rows += [
+            (f"{p}: compared from", f"{w.settled_from_s:.0f} s (speed settled) to "
+                                    f"{w.end_s:.0f} s"),
             (f"{p}: advised / flown TAS",
              f"{w.advised_tas_mps / KT:.0f} / {w.flown_tas_mps / KT:.0f} kt "
              f"({w.speed_error_kt:+.1f} kt)"),
-            (f"{p}: predicted / achieved endurance",
-             f"{w.predicted_endurance_s / 3600:.2f} / {w.achieved_endurance_s / 3600:.2f} h"),
+            (f"{p}: altitude",
+             f"{w.mean_altitude_m / FT_TO_M:,.0f} ft mean, within "
+             f"{w.max_altitude_error_m / FT_TO_M:.0f} ft of {w.target_altitude_m / FT_TO_M:,.0f}"
+             f" ft"),
+            (f"{p}: predicted / measured burn",
+             f"{w.predicted_burn_kg:.0f} / {w.measured_burn_kg:.0f} kg "
+             f"({_pct(w.predicted_burn_kg, w.measured_burn_kg)}; model alone "
+             f"{w.model_burn_kg:.0f} kg, {_pct(w.model_burn_kg, w.measured_burn_kg)})"),
             (f"{p}: predicted / achieved specific range",
              f"{w.predicted_sr_mpkg / NM_TO_M:.4f} / {w.achieved_sr_mpkg / NM_TO_M:.4f} nm/kg"),
             (f"{p}: rudder advised / used",
@@ -296,12 +448,19 @@ def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
              f"{math.degrees(w.used_aileron_rad):+.2f}°")]
     for t in s.turns:
         rows.append((f"{t.side.lower()} turn at {t.start_s:.0f} s",
-                     f"max rudder {math.degrees(t.max_rudder_rad):.1f}°, max aileron "
-                     f"{math.degrees(t.max_aileron_rad):.1f}°, altitude "
+                     f"steady {t.steady_s:.0f} s at {math.degrees(t.bank_rad):.1f}° bank: mean "
+                     f"rudder {math.degrees(abs(t.mean_rudder_rad)):.2f}°, aileron "
+                     f"{math.degrees(abs(t.mean_aileron_rad)):.2f}° (peaks rolling in/out "
+                     f"{math.degrees(t.max_rudder_rad):.1f}° / "
+                     f"{math.degrees(t.max_aileron_rad):.1f}°); altitude "
                      f"{t.altitude_change_m / FT_TO_M:+.0f} ft"))
     if s.turn_verdict:
         rows.append(("turn-side verdict", s.turn_verdict))
     return rows
+
+
+def _pct(a: float, b: float) -> str:
+    return f"{100 * (a / b - 1):+.1f} %" if b and math.isfinite(a / b) else "—"
 
 
 def write_report(s: MissionSummary, out_dir: str | Path, title: str = "OEI demo mission"
@@ -314,29 +473,43 @@ def write_report(s: MissionSummary, out_dir: str | Path, title: str = "OEI demo 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     d = s.series
+    clock = f"time on the {s.clock} clock (s)"
+
+    def mark(ax: Any, labels: bool) -> None:
+        for t, what in _events(s):
+            ax.axvline(t, color="grey", lw=0.8, ls="--")
+            if labels:
+                ax.annotate(what, (t, 1.0), xycoords=("data", "axes fraction"), rotation=90,
+                            va="top", ha="right", fontsize=7, color="grey")
+
     figs = []
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     a1.plot(d["t_s"], d["altitude_m"] / FT_TO_M)
     a1.set(ylabel="pressure altitude (ft)", title="altitude")
+    mark(a1, True)
     a2.plot(d["t_s"], d["tas_mps"] / KT, label="flown TAS")
-    a2.plot(d["adv_t_s"], d["target_tas_mps"] / KT, label="advised target")
-    a2.plot(d["adv_t_s"], d["best_endurance_tas_mps"] / KT, ":", label="best endurance")
-    a2.plot(d["adv_t_s"], d["best_range_tas_mps"] / KT, ":", label="best range")
-    a2.set(xlabel="sim time (s)", ylabel="kt", title="speed: flown vs advised")
+    a2.plot(d["adv_t_s"], d["target_tas_mps"] / KT, label="advised target TAS")
+    a2.plot(d["adv_t_s"], d["best_endurance_tas_mps"] / KT, ":", label="best-endurance TAS")
+    a2.plot(d["adv_t_s"], d["best_range_tas_mps"] / KT, ":", label="best-range TAS")
+    a2.set(xlabel=clock, ylabel="true airspeed (kt)", title="TAS: flown vs advised")
+    mark(a2, False)
     a2.legend(fontsize=8)
     fig.tight_layout()
     figs.append(("speed.png", fig))
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
     a1.plot(d["ctl_t_s"], np.degrees(d["used_rudder_rad"]), label="rudder used (JSBSim)")
     a1.plot(d["trim_t_s"], np.degrees(d["advised_rudder_rad"]), label="rudder advised")
     a1.plot(d["ctl_t_s"], np.degrees(d["used_aileron_rad"]), label="aileron used")
     a1.plot(d["trim_t_s"], np.degrees(d["advised_aileron_rad"]), label="aileron advised")
-    a1.set(ylabel="deg", title="controls: advised (straight-flight trim) vs used")
+    a1.set(ylabel="deflection (deg)", title="controls: advised (straight-flight trim) vs used")
     a1.legend(fontsize=8)
-    a2.plot(d["t_s"], np.degrees(d["roll_rad"]), label="bank")
-    a2.plot(d["adv_t_s"], d["perf_factor"] * 10, label="perf factor x10")
-    a2.set(xlabel="sim time (s)", title="bank and perf factor")
-    a2.legend(fontsize=8)
+    mark(a1, True)
+    a2.plot(d["t_s"], np.degrees(d["roll_rad"]))
+    a2.set(ylabel="bank (deg, + right)", title="bank")
+    mark(a2, False)
+    a3.plot(d["adv_t_s"], d["perf_factor"])
+    a3.set(xlabel=clock, ylabel="perf factor (measured / model)", title="perf factor")
+    mark(a3, False)
     fig.tight_layout()
     figs.append(("controls.png", fig))
     for name, fig in figs:
@@ -344,6 +517,8 @@ def write_report(s: MissionSummary, out_dir: str | Path, title: str = "OEI demo 
         plt.close(fig)
     lines = [f"# {title}", "", "| | |", "| --- | --- |"]
     lines += [f"| {k} | {v} |" for k, v in summary_rows(s)]
+    if s.advised_turn_reason:
+        lines += ["", f"The turn advisory's reason: {s.advised_turn_reason}"]
     lines += ["", "![speed](speed.png)", "", "![controls](controls.png)", ""]
     page = out / "report.md"
     page.write_text("\n".join(lines))

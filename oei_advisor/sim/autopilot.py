@@ -73,7 +73,10 @@ class Gains:
     max_vs_mps: float = 8.0
     k_vs_rad_per_mps: float = 0.012
     ki_vs_rad_per_m: float = 0.004
-    max_pitch_int_rad: float = 0.15
+    # the integrator carries the trim pitch: at 60 t one engine out at the endurance speed
+    # (10,000 ft, 225-235 kt) the calibrated 737-300 flies level at 0.15-0.17 rad; a 0.15 clamp
+    # left the loop short of it and the altitude sagged by 250 ft (issue 13)
+    max_pitch_int_rad: float = 0.25
     k_pitch: float = 3.0
     k_q: float = 1.2
     k_turn_pitch_rad: float = 0.5
@@ -91,8 +94,18 @@ class Gains:
     speed_protection_min_accel_mps2: float = 0.05
     accel_filter_s: float = 2.0
     # speed -> throttle
-    k_speed_per_mps: float = 0.05
-    ki_speed_per_m: float = 0.01
+    # tuned (issue 13) on the calibrated 737-300 one engine out at its endurance speed, where
+    # the drag curve is flat and 0.05/0.01 let the speed swing ±1.5 m/s over ~100 s: with
+    # these the speed holds within 0.1 m/s
+    k_speed_per_mps: float = 0.2
+    ki_speed_per_m: float = 0.02
+    # acceleration feedback (speed damping): one engine at idle decelerates at 0.6 m/s², and a
+    # loop on the speed error alone brought the thrust back too late (a 12 kt undershoot)
+    k_accel_per_mps2: float = 0.5
+    # the speed reference the autothrottle tracks slews to a new target at most this fast (as
+    # an airliner's autothrottle does): a step down of 25 m/s flown at idle ran through the
+    # target and left the aircraft 6 m/s slow on the back of the drag curve
+    max_speed_ref_rate_mps2: float = 0.2
     # sideslip -> rudder; heading -> rudder (bank mode)
     k_beta: float = 4.0
     ki_beta_per_s: float = 2.0
@@ -112,9 +125,15 @@ class Autopilot:
     _i_speed: float = 0.0
     _i_rudder: float = 0.0
     _last_tas: float = float("nan")
+    _speed_ref: float = float("nan")
     _accel_mps2: float = 0.0
     bank_command_rad: float = 0.0
     vertical_speed_command_mps: float = 0.0
+
+    def start_pitch_trim(self, pitch_rad: float) -> None:
+        """Start the altitude loop's integrator at a trimmed pitch attitude."""
+        self._i_vs = _clamp(pitch_rad, -self.gains.max_pitch_int_rad,
+                            self.gains.max_pitch_int_rad)
 
     def update(self, s: Sensors, t: Targets, dt: float) -> Commands:
         """One control step: elevator, aileron, rudder and throttle for the targets."""
@@ -152,11 +171,24 @@ class Autopilot:
         return -(g.k_pitch * (pitch_cmd - s.pitch_rad) - g.k_q * s.pitch_rate_radps)
 
     def _throttle(self, s: Sensors, t: Targets, dt: float) -> float:
-        """Autothrottle on true airspeed."""
+        """Autothrottle on true airspeed: a rate-limited reference, acceleration damping,
+        conditional integration."""
         g = self.gains
-        v_err = t.tas_mps - s.tas_mps
-        self._i_speed = _clamp(self._i_speed + g.ki_speed_per_m * v_err * dt, -0.6, 0.6)
-        return _clamp(self.throttle_trim + g.k_speed_per_mps * v_err + self._i_speed, 0.0, 1.0)
+        if not math.isfinite(self._speed_ref):
+            self._speed_ref = s.tas_mps
+        step = g.max_speed_ref_rate_mps2 * dt
+        self._speed_ref += _clamp(t.tas_mps - self._speed_ref, -step, step)
+        v_err = self._speed_ref - s.tas_mps
+        damping = -g.k_accel_per_mps2 * self._accel_mps2
+        raw = self.throttle_trim + g.k_speed_per_mps * v_err + self._i_speed + damping
+        # conditional integration (anti-windup): no winding further while the throttle sits at
+        # a stop in the error's direction. After a failure at a speed well above the target
+        # the integrator wound to its -0.6 clamp at idle, the throttle came back 45 s late and
+        # the speed undershot the target by 10 kt
+        if not ((raw >= 1.0 and v_err > 0) or (raw <= 0.0 and v_err < 0)):
+            self._i_speed = _clamp(self._i_speed + g.ki_speed_per_m * v_err * dt, -0.6, 0.6)
+        return _clamp(self.throttle_trim + g.k_speed_per_mps * v_err + self._i_speed + damping,
+                      0.0, 1.0)
 
     def _aileron(self, s: Sensors, t: Targets, dt: float) -> float:
         """Bank: a commanded turn, the OEI bank held (bank mode), or heading hold."""

@@ -42,6 +42,9 @@ class SimulatedFlight:
         self.last_commands = None
         throttle = self.sim.fdm["fcs/throttle-cmd-norm[0]"]
         self.autopilot.throttle_trim = throttle
+        # start the pitch loop at the trimmed attitude (its integrator carries the trim pitch):
+        # from zero it took seconds to wind up and the aircraft sank 70 ft at the start
+        self.autopilot.start_pitch_trim(s.pitch_rad)
 
     @property
     def time_s(self) -> float:
