@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from rosbags.highlevel import AnyReader
 
@@ -32,9 +33,10 @@ def demo_out(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_engine_out_detected_within_1_s(demo_out: Path) -> None:
     s = analyse(demo_out / "mission_bag")
-    # the shutdown (20 s into the scenario) is in the bag; the bridge waits for the recorder,
-    # so the bag misses at most the first seconds
-    assert math.isfinite(s.failure_s) and 10.0 <= s.failure_s <= 20.5
+    # the shutdown is at 20 s on the scenario's clock (issue 13: not from the first sample the
+    # recorder happened to catch, which moved it by a second from run to run)
+    assert s.clock == "scenario"
+    assert 20.0 - 1e-6 <= s.failure_s <= 20.0 + 0.05
     # timed on the inputs' clock (the node publishes at once on the change): not on computed_at,
     # which at 10x sim time carries ten times the node's wall-clock lag
     assert 0.0 <= s.detection_delay_s <= 1.0
@@ -84,7 +86,7 @@ def test_turn_side_left_and_speed_converged(demo_out: Path) -> None:
     s = analyse(demo_out / "mission_bag")
     assert s.advised_turn_side == "LEFT"
     leg = s.windows[0]
-    assert leg.name == "endurance leg"
+    assert leg.name == "endurance leg" and leg.settled
     assert abs(leg.flown_tas_mps - leg.advised_tas_mps) / KT <= 5.0
 
 
@@ -98,3 +100,67 @@ def test_bag_opens_with_rosbags_and_report_written(demo_out: Path) -> None:
     assert "advised turn side" in report.read_text()
     for png in ("speed.png", "controls.png"):
         assert (demo_out / "report" / png).read_bytes()[:4] == b"\x89PNG"
+
+
+def _t(stamp) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def test_summary_agrees_with_an_independent_analysis_of_its_bag(demo_out: Path) -> None:
+    """Issue 13: every figure the summary prints about the legs and turns, recomputed from the
+    bag with another reader (rosbags) and plain numpy."""
+    s = analyse(demo_out / "mission_bag")
+    with AnyReader([demo_out / "mission_bag"]) as reader:
+        by_topic: dict[str, list] = {}
+        for conn, _, raw in reader.messages():
+            by_topic.setdefault(conn.topic, []).append(reader.deserialize(raw, conn.msgtype))
+    origin = _t(by_topic["/sim/scenario_origin"][0].stamp)
+    air = by_topic["/air_data"]
+    t_air = np.array([_t(a.header.stamp) - origin for a in air])
+    tas = np.array([a.true_airspeed_mps for a in air])
+    alt = np.array([a.pressure_altitude_m for a in air])
+    eng = by_topic["/engine_state"]
+    t_eng = np.array([_t(e.header.stamp) - origin for e in eng])
+    down = next(t for t, e in zip(t_eng, eng, strict=True) if not all(x.running for x in e.engines))
+    assert s.failure_s == pytest.approx(down, abs=1e-6)
+    held = np.median(alt[t_air < down])
+    # the endurance leg: steady where the summary says, and its figures
+    leg = s.windows[0]
+    k = (t_air >= leg.settled_from_s) & (t_air <= leg.end_s)
+    assert k.sum() > 30 * 40                                    # ≥ 30 s of 50 Hz samples
+    assert np.ptp(tas[k]) <= 2 * 1.0 + 1e-9                     # the ±2 kt band
+    assert abs(np.polyfit(t_air[k], tas[k], 1)[0]) <= 0.005     # not accelerating
+    assert leg.flown_tas_mps == pytest.approx(tas[k].mean(), abs=0.01)
+    assert np.max(np.abs(alt[k] - held)) / 0.3048 <= 40.0       # held within 40 ft
+    assert leg.max_altitude_error_m == pytest.approx(np.max(np.abs(alt[k] - held)), abs=0.01)
+    ke = (t_eng >= leg.settled_from_s) & (t_eng <= leg.end_s)
+    fuel = np.array([e.fuel_mass_kg for e in eng])[ke]
+    assert leg.measured_burn_kg == pytest.approx(fuel[0] - fuel[-1], abs=1e-6)
+    spd = [m for m in by_topic["/advisor/speed"]
+           if leg.settled_from_s <= _t(m.header.stamp) - origin <= leg.end_s]
+    flow = np.mean([m.best_endurance_fuel_flow_kgps for m in spd])
+    span = t_eng[ke][-1] - t_eng[ke][0]
+    assert leg.predicted_burn_kg == pytest.approx(flow * span, rel=0.02)
+    # like for like, the calibrated aircraft burns what the advisor predicts (within 5 %)
+    assert leg.predicted_burn_kg == pytest.approx(leg.measured_burn_kg, rel=0.05)
+    # the range leg is too short to settle: still accelerating at its end, and said so
+    rng = s.windows[1]
+    assert rng.name == "range leg" and not rng.settled
+    last = t_air >= t_air[-1] - 30.0
+    assert np.polyfit(t_air[last], tas[last], 1)[0] > 0.005
+    # turns: steady-turn means (the bank within 1.5° of the turn's median), not the peaks
+    ctl = by_topic["/sim/control_surfaces"]
+    t_ctl = np.array([_t(c.header.stamp) - origin for c in ctl])
+    rudder = np.array([c.rudder_rad for c in ctl])
+    roll = np.array([a.roll_rad for a in air])
+    means = {}
+    for turn in s.turns:
+        seg = (t_air >= turn.start_s) & (t_air < turn.end_s)
+        bank = np.abs(roll[seg])
+        steady_t = t_air[seg][np.abs(bank - np.median(bank)) <= np.radians(1.5)]
+        pick = np.isin(np.round(t_ctl, 3), np.round(steady_t, 3))
+        means[turn.side] = float(np.mean(np.abs(rudder[pick])))
+        assert abs(turn.mean_rudder_rad) == pytest.approx(means[turn.side], abs=np.radians(0.05))
+    assert set(means) == {"LEFT", "RIGHT"}
+    easier = min(means, key=means.get)
+    assert f"the {easier} turn needed less rudder" in s.turn_verdict
