@@ -58,3 +58,42 @@ def test_yaml_holds_the_fitted_calibration() -> None:
     assert v.drag_divergence_mach == pytest.approx(fitted.drag_divergence_mach, abs=2e-3)
     assert v.sfc_theta_exponent == pytest.approx(fitted.sfc_theta_exponent, abs=5e-3)
     assert fitted.rms_log_error < 0.01
+
+
+# Issue 13, item 6: validation that is honest about what was fitted.
+@pytest.mark.parametrize("altitude_ft,manual", [(12000, 0.137), (11000, 0.134), (10000, 0.132),
+                                                (8000, 0.128), (6000, 0.124)])
+def test_corrected_oei_rows_table_22_within_3_percent(altitude_ft: float, manual: float) -> None:
+    """Table 22 (OEI, never fitted), 60 -> 50 t: within 3 % (was -4.1 % at 12 kft)."""
+    row = next(r for r in validation.MANUAL_ROWS if r.table == 22 and r.altitude_ft == altitude_ft)
+    assert row.specific_range_nmpkg == manual
+    sr = validation.model_specific_range_nmpkg(PerformanceModel(variant="corrected"), row)
+    assert sr == pytest.approx(manual, rel=0.03)
+
+
+def test_aeo_rows_leave_one_out_within_3_percent() -> None:
+    """Table 21 (AEO): each row predicted by the constants fitted on the other three. The
+    in-sample residuals (±0.5 %) prove little with 3 constants on 4 rows; these do."""
+    manual = {35000: 0.179, 30000: 0.174, 20000: 0.148, 10000: 0.121}      # Table 21
+    loo = calibration.leave_one_out()
+    assert sorted(r.row.altitude_ft for r in loo) == sorted(manual)
+    for r in loo:
+        assert r.row.specific_range_nmpkg == manual[r.row.altitude_ft]
+        assert r.predicted_nmpkg == pytest.approx(manual[r.row.altitude_ft], rel=0.03)
+    # the fits differ: the held-out row matters (a fit that ignored its rows would not)
+    assert len({(round(r.calibration.sfc_theta_exponent, 3),
+                 round(r.calibration.drag_divergence_mach, 4)) for r in loo}) == 4
+
+
+def test_tables_mark_what_was_fitted() -> None:
+    from oei_advisor.perf.tables import reproduce
+
+    rows = reproduce(PerformanceModel(variant="corrected"))
+    marks = {(r.table, r.condition, r.quantity): r.fitted for r in rows}
+    sr = "specific range vs manual"
+    assert marks[("21", "35000 ft M0.75 AEO", sr)] == "fitted"
+    assert marks[("22", "12000 ft M0.54 OEI", sr)] == ""            # independent
+    assert sum(1 for r in rows if r.fitted == "predicted") == 4       # leave-one-out rows
+    assert marks[("15", "OEI", "ceiling at MTOW")] == "fitted"        # via the MCT ratio
+    thesis = reproduce(PerformanceModel(variant="thesis"))
+    assert not any(r.fitted for r in thesis)

@@ -252,6 +252,9 @@ variants:
     # true thrust, the chart data's θ^0.606 over-predicts the low-altitude burn of the CFM56-3.
     # (Refitted for the smooth tables, issue 11: with bilinear tables the fit was cf 1.4256,
     # x 0.3065, Mdd 0.796, residuals ±0.2 %.)
+    calibrated_on: >-
+      cf, the SFC θ-exponent and Mdd on the four AEO rows of Table 21; the MCT ratio on the
+      manual's OEI altitude capability (§5.7.4, 12,300 ft at 60 t, ISA+10)
     sfc_correction_factor: 1.4477
     sfc_theta_exponent: 0.3764
     compressibility_drag: true

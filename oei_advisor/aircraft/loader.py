@@ -216,6 +216,9 @@ class Variant:
     # aerodynamic coefficients this variant uses instead of the aircraft's (SI, per rad):
     # the corrected variant's lateral control derivatives from geometry (see the YAML)
     aero_overrides: tuple[tuple[str, float], ...] = ()
+    # what this variant's constants were fitted on, in words ("" = nothing: the thesis's own);
+    # the tables mark the rows that were used as "fitted" (issue 13)
+    calibrated_on: str = ""
 
 
 VARIANT_CHOICES: dict[str, tuple[str, ...]] = {

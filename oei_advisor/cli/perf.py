@@ -63,13 +63,20 @@ def cmd_tables(args: argparse.Namespace) -> int:
         table.add_column(col)
     for col in ("model", "thesis", "dev %"):
         table.add_column(col, justify="right")
+    table.add_column("fit")
     for r in rows:
         dev = r.deviation_pct
         style = "" if not math.isfinite(dev) or abs(dev) <= 5 else (
             "yellow" if abs(dev) <= 10 else "red")
         table.add_row(r.table, r.condition, r.quantity, r.unit, f"{r.model:.4g}",
-                      f"{r.thesis:.4g}", f"[{style}]{dev:+.1f}[/]" if style else f"{dev:+.1f}")
-    Console().print(table)
+                      f"{r.thesis:.4g}", f"[{style}]{dev:+.1f}[/]" if style else f"{dev:+.1f}",
+                      r.fitted)
+    console = Console()
+    console.print(table)
+    if model.variant.calibrated_on:
+        console.print(f"fit: 'fitted' = this figure was used to fit the constants "
+                      f"({model.variant.calibrated_on}); 'predicted' = leave-one-out, fitted on "
+                      f"the other three AEO rows; blank = an independent check")
     return 0
 
 

@@ -16,7 +16,7 @@ from scipy.optimize import least_squares
 
 from oei_advisor.aircraft.loader import Aircraft, load_aircraft
 from oei_advisor.perf.model import PerformanceModel
-from oei_advisor.perf.validation import MANUAL_ROWS, model_specific_range_nmpkg
+from oei_advisor.perf.validation import MANUAL_ROWS, ManualRow, model_specific_range_nmpkg
 
 AEO_ROWS = tuple(r for r in MANUAL_ROWS if not r.engine_out)
 PARAMETERS = ("sfc_correction_factor", "drag_divergence_mach", "sfc_theta_exponent")
@@ -45,20 +45,48 @@ def with_parameters(aircraft: Aircraft, variant: str, values: dict[str, float]) 
                             variant)
 
 
-def calibrate(variant: str = "corrected", aircraft: Aircraft | None = None) -> Calibration:
+def calibrate(variant: str = "corrected", aircraft: Aircraft | None = None,
+              rows: tuple[ManualRow, ...] = AEO_ROWS) -> Calibration:
+    """The three constants fitted on ``rows`` (default: the four AEO rows)."""
     aircraft = aircraft or load_aircraft()
 
     def residuals(x: np.ndarray) -> np.ndarray:
         values = dict(zip(PARAMETERS, map(float, x), strict=True))
         model = with_parameters(aircraft, variant, values)
         return np.array([np.log(model_specific_range_nmpkg(model, r) / r.specific_range_nmpkg)
-                         for r in AEO_ROWS])
+                         for r in rows])
 
     start = PerformanceModel(aircraft, variant).variant
     x0 = [start.sfc_correction_factor, start.drag_divergence_mach,
           start.sfc_theta_exponent if np.isfinite(start.sfc_theta_exponent) else 0.606]
     sol = least_squares(residuals, x0, bounds=(LOWER, UPPER), x_scale=SCALE)
     return Calibration(*map(float, sol.x), residuals=tuple(map(float, sol.fun)))
+
+
+@dataclass(frozen=True)
+class LeaveOneOut:
+    row: ManualRow                   # the row left out
+    calibration: Calibration         # fitted on the other three
+    predicted_nmpkg: float           # the left-out row as that fit predicts it
+
+    @property
+    def deviation(self) -> float:
+        return self.predicted_nmpkg / self.row.specific_range_nmpkg - 1.0
+
+
+def leave_one_out(variant: str = "corrected", aircraft: Aircraft | None = None
+                  ) -> list[LeaveOneOut]:
+    """Each AEO row predicted by the constants fitted on the other three (three constants on
+    three rows: an exact fit, so the fourth is a true prediction). What the fitted rows'
+    own residuals cannot show."""
+    aircraft = aircraft or load_aircraft()
+    out = []
+    for i, row in enumerate(AEO_ROWS):
+        cal = calibrate(variant, aircraft, AEO_ROWS[:i] + AEO_ROWS[i + 1:])
+        values = {name: getattr(cal, name) for name in PARAMETERS}
+        model = with_parameters(aircraft, variant, values)
+        out.append(LeaveOneOut(row, cal, model_specific_range_nmpkg(model, row)))
+    return out
 
 
 # Flight planning manual, OEI long-range-cruise altitude capability (thesis §5.7.4, Table 39):

@@ -30,6 +30,8 @@ class Row:
     unit: str
     model: float
     thesis: float
+    fitted: str = ""        # "fitted": the constants were fitted on this figure; "predicted":
+                            # leave-one-out; "": an independent check
 
     @property
     def deviation_pct(self) -> float:
@@ -62,7 +64,9 @@ def reproduce(model: PerformanceModel) -> list[Row]:
     rows = _envelope_rows(model) + _optima_rows(model)
     rows += _ratio_rows(rows)
     rows.append(Row("15", "OEI", "ceiling at MTOW", "ft",
-                    ceiling_m(model, MTOW_KG, EngineOut.RIGHT) / FT_TO_M, 12000))
+                    ceiling_m(model, MTOW_KG, EngineOut.RIGHT) / FT_TO_M, 12000,
+                    # the MCT ratio is fitted on the manual's OEI altitude capability
+                    "fitted" if model.variant.calibrated_on else ""))
     return rows + _step_rows(model) + _turn_rows(model) + _manual_rows(model)
 
 
@@ -148,13 +152,24 @@ def _turn_rows(model: PerformanceModel) -> list[Row]:
 
 
 def _manual_rows(model: PerformanceModel) -> list[Row]:
-    """Tables 21/22: specific range against the flight manual (and the thesis's own)."""
+    """Tables 21/22: specific range against the flight manual (and the thesis's own). The rows
+    a variant was fitted on are marked, and each of them is also given leave-one-out: fitted on
+    the other three, predicted."""
     rows: list[Row] = []
+    calibrated = bool(model.variant.calibrated_on)
     for res in validate(model):
         r = res.row
         c = f"{r.altitude_ft:.0f} ft M{r.mach} {'OEI' if r.engine_out else 'AEO'}"
+        fitted = "fitted" if calibrated and not r.engine_out else ""
         rows.append(Row(str(r.table), c, "specific range vs manual", "nm/kg", res.model_nmpkg,
-                        r.specific_range_nmpkg))
+                        r.specific_range_nmpkg, fitted))
         rows.append(Row(str(r.table), c, "thesis's own S.R vs manual", "nm/kg",
                         r.thesis_specific_range_nmpkg, r.specific_range_nmpkg))
+    if calibrated:
+        from oei_advisor.perf.calibration import leave_one_out
+        for loo in leave_one_out(model.variant.name, model.aircraft):
+            r = loo.row
+            rows.append(Row(str(r.table), f"{r.altitude_ft:.0f} ft M{r.mach} AEO",
+                            "S.R, fit on the other 3 rows", "nm/kg", loo.predicted_nmpkg,
+                            r.specific_range_nmpkg, "predicted"))
     return rows
