@@ -4,8 +4,8 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 224899999857
   starting_time:
-    nanoseconds_since_epoch: 1797222877778316975
-  message_count: 14067
+    nanoseconds_since_epoch: 1797396396707659483
+  message_count: 14158
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 200
+    message_count: 201
   - topic_metadata:
       name: /air_data
       type: oei_advisor_msgs/msg/AirData
@@ -161,6 +161,28 @@ rosbag2_bagfile_information:
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
     message_count: 4499
+  - topic_metadata:
+      name: /sim/scenario_origin
+      type: std_msgs/msg/Header
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 90
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -168,13 +190,13 @@ rosbag2_bagfile_information:
   files:
   - path: bad_data_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797222877778316975
+      nanoseconds_since_epoch: 1797396396707659483
     duration:
       nanoseconds: 224899999857
-    message_count: 14067
+    message_count: 14158
   custom_data:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '11'
+    dropped_before_clock: '12'
   ros_distro: jazzy

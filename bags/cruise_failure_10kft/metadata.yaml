@@ -4,8 +4,8 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 299899999857
   starting_time:
-    nanoseconds_since_epoch: 1797222609958596945
-  message_count: 19208
+    nanoseconds_since_epoch: 1797396133211823225
+  message_count: 19329
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -74,6 +74,28 @@ rosbag2_bagfile_information:
       type_description_hash: ''
     message_count: 303
   - topic_metadata:
+      name: /diagnostics
+      type: diagnostic_msgs/msg/DiagnosticArray
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 303
+  - topic_metadata:
       name: /air_data
       type: oei_advisor_msgs/msg/AirData
       serialization_format: cdr
@@ -95,28 +117,6 @@ rosbag2_bagfile_information:
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
     message_count: 5999
-  - topic_metadata:
-      name: /diagnostics
-      type: diagnostic_msgs/msg/DiagnosticArray
-      serialization_format: cdr
-      offered_qos_profiles:
-      - history: keep_last
-        depth: 0
-        reliability: reliable
-        durability: volatile
-        deadline:
-          sec: 9223372036
-          nsec: 854775807
-        lifespan:
-          sec: 9223372036
-          nsec: 854775807
-        liveliness: automatic
-        liveliness_lease_duration:
-          sec: 9223372036
-          nsec: 854775807
-        avoid_ros_namespace_conventions: false
-      type_description_hash: ''
-    message_count: 302
   - topic_metadata:
       name: /engine_state
       type: oei_advisor_msgs/msg/EngineState
@@ -161,6 +161,28 @@ rosbag2_bagfile_information:
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
     message_count: 5999
+  - topic_metadata:
+      name: /sim/scenario_origin
+      type: std_msgs/msg/Header
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 120
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -168,13 +190,13 @@ rosbag2_bagfile_information:
   files:
   - path: cruise_failure_10kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797222609958596945
+      nanoseconds_since_epoch: 1797396133211823225
     duration:
       nanoseconds: 299899999857
-    message_count: 19208
+    message_count: 19329
   custom_data:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '7'
+    dropped_before_clock: '4'
   ros_distro: jazzy

@@ -4,8 +4,8 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 699899999857
   starting_time:
-    nanoseconds_since_epoch: 1797222732045418501
-  message_count: 44805
+    nanoseconds_since_epoch: 1797396251829955816
+  message_count: 45088
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -28,7 +28,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 702
+    message_count: 703
   - topic_metadata:
       name: /advisor/trim
       type: oei_advisor_msgs/msg/TrimAdvisory
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 702
+    message_count: 703
   - topic_metadata:
       name: /advisor/turn
       type: oei_advisor_msgs/msg/TurnAdvisory
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 702
+    message_count: 703
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -161,6 +161,28 @@ rosbag2_bagfile_information:
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
     message_count: 13999
+  - topic_metadata:
+      name: /sim/scenario_origin
+      type: std_msgs/msg/Header
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 0
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 280
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -168,13 +190,13 @@ rosbag2_bagfile_information:
   files:
   - path: oei_loiter_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797222732045418501
+      nanoseconds_since_epoch: 1797396251829955816
     duration:
       nanoseconds: 699899999857
-    message_count: 44805
+    message_count: 45088
   custom_data:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '8'
+    dropped_before_clock: '9'
   ros_distro: jazzy
