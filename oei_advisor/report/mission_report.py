@@ -96,6 +96,8 @@ class MissionSummary:
     perf_factor_range_leg_change: float = float("nan")   # largest |change| after the switch
     advised_turn_side: str = ""
     advised_turn_reason: str = ""
+    advised_turn_criteria: str = ""   # both criteria per side, from that advisory
+    advised_turn_rudder_rad: dict[str, float] = field(default_factory=dict)   # Eq. 51, per side
     windows: list[Window] = field(default_factory=list)
     turns: list[TurnRecord] = field(default_factory=list)
     turn_verdict: str = ""
@@ -202,9 +204,17 @@ def _advisory_figures(summary: MissionSummary, data: MissionData) -> None:
     sides = [SIDE_NAMES[t.preferred_side] for t in usable]
     if sides:
         summary.advised_turn_side = max(set(sides), key=sides.count)
-        summary.advised_turn_reason = next(t.reason for t in reversed(usable)
-                                           if SIDE_NAMES[t.preferred_side] ==
-                                           summary.advised_turn_side)
+        last = next(t for t in reversed(usable)
+                    if SIDE_NAMES[t.preferred_side] == summary.advised_turn_side)
+        summary.advised_turn_reason = last.reason
+        summary.advised_turn_criteria = "; ".join(
+            f"{name}: Vmca at {math.degrees(abs(m.bank_rad)):.0f}° bank "
+            f"{m.min_control_tas_mps / KT:.0f} kt, coordinated-turn rudder "
+            f"{math.degrees(abs(m.rudder_rad)):.1f}°, aileron "
+            f"{math.degrees(abs(m.aileron_rad)):.1f}°"
+            for name, m in (("left", last.left), ("right", last.right)))
+        summary.advised_turn_rudder_rad = {"LEFT": abs(last.left.rudder_rad),
+                                           "RIGHT": abs(last.right.rudder_rad)}
     summary.invalid_advisories = sum(1 for s in data.spd if s.status.validity == INVALID)
     summary.perf_factor_final = data.spd[-1].perf_factor if data.spd else float("nan")
 
@@ -365,6 +375,12 @@ def _turn_verdict(summary: MissionSummary) -> str:
     figures = (f"in the steady turns the {easier} turn needed less rudder (mean "
                f"{math.degrees(abs(by_side[easier].mean_rudder_rad)):.2f}° vs "
                f"{math.degrees(abs(by_side[harder].mean_rudder_rad)):.2f}°)")
+    predicted = summary.advised_turn_rudder_rad
+    if predicted:
+        same = (predicted["LEFT"] < predicted["RIGHT"]) == (easier == "LEFT")
+        figures += (f" ({'as' if same else 'unlike'} the advisory's coordinated-turn rudder: "
+                    f"{math.degrees(predicted['LEFT']):.1f}° left, "
+                    f"{math.degrees(predicted['RIGHT']):.1f}° right)")
     if easier == advised:
         return f"advised {advised} (banked Vmca, §6.5.3); {figures}: the two criteria agree"
     return (f"advised {advised} (banked Vmca, §6.5.3); {figures}: the criteria differ, and the "
@@ -413,6 +429,7 @@ def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
             ("objective switched to range at", f"{s.range_switch_s:.1f} s"),
             ("inputs recorded", s.input_completeness),
             ("advised turn side", s.advised_turn_side or "—"),
+            ("turn advice, both criteria", s.advised_turn_criteria or "—"),
             ("perf factor at the end", f"{s.perf_factor_final:.3f}"),
             ("invalid advisories", str(s.invalid_advisories))]
     for w in s.windows:
