@@ -32,10 +32,13 @@ from oei_advisor.perf.point import analyse_point, default_fuel_on_board_kg
 from oei_advisor.perf.trim import lateral_trim, thrust_yawing_moment_nm
 
 REFERENCE = json.loads((Path(__file__).parent / "data" / "core_reference.json").read_text())
-# The calibration in b737_300.yaml at the reference commit (before the smooth tables).
+# The calibration in b737_300.yaml at the reference commit (before the smooth tables), and
+# Table 8's lateral derivatives (issue 13 gave the corrected variant geometric ones on purpose:
+# test_sim_737_300.py and the README cover that).
 OLD_CALIBRATION = {
     "corrected": {"table_interpolation": "bilinear", "sfc_correction_factor": 1.4256,
-                  "sfc_theta_exponent": 0.3065, "drag_divergence_mach": 0.796},
+                  "sfc_theta_exponent": 0.3065, "drag_divergence_mach": 0.796,
+                  "aero_overrides": ()},
     "thesis": {"table_interpolation": "bilinear"},
 }
 OLD_MAX_CONTINUOUS_OVER_CRUISE = 0.993
