@@ -2,7 +2,7 @@
 # the advised endurance speed and bank flown, a left and a right turn, the objective switched
 # to range, the end. Timed so that each leg settles before it is compared: the slow-down to
 # the endurance speed (the autothrottle slews at 0.2 m/s²) is over by about 250 s, and on one
-# engine the acceleration to the best-range speed takes some 900 s (a few kN to spare).
+# engine the acceleration to the best-range speed takes some 500 s (a few kN to spare).
 name: demo_mission
 initial: {altitude_ft: 10000, mach: 0.45, heading_deg: 90, gross_mass_kg: 60000, fuel_mass_kg: 10000}
 events:
@@ -12,4 +12,4 @@ events:
   - {t_s: 420, turn: {heading_change_deg: -180, bank_deg: 20}}
   - {t_s: 600, turn: {heading_change_deg: 180, bank_deg: 20}}
   - {t_s: 780, set_objective: range}
-  - {t_s: 1800, end: true}
+  - {t_s: 1500, end: true}

@@ -155,6 +155,7 @@ def analyse_mission(data: MissionData, bag_path: str | Path = "",
     summary.windows = [_window_figures(w, data, clock, t_air) for w in
                        _windows(summary, first_turn, endurance_window_s)]
     summary.turns = _turns(data, clock, t_air, roll, turning)
+    _turn_criteria(summary, data, clock)
     summary.turn_verdict = _turn_verdict(summary)
     summary.series = _series(data, clock, t_air, roll)
     return summary
@@ -204,19 +205,29 @@ def _advisory_figures(summary: MissionSummary, data: MissionData) -> None:
     sides = [SIDE_NAMES[t.preferred_side] for t in usable]
     if sides:
         summary.advised_turn_side = max(set(sides), key=sides.count)
-        last = next(t for t in reversed(usable)
-                    if SIDE_NAMES[t.preferred_side] == summary.advised_turn_side)
-        summary.advised_turn_reason = last.reason
-        summary.advised_turn_criteria = "; ".join(
-            f"{name}: Vmca at {math.degrees(abs(m.bank_rad)):.0f}° bank "
-            f"{m.min_control_tas_mps / KT:.0f} kt, coordinated-turn rudder "
-            f"{math.degrees(abs(m.rudder_rad)):.1f}°, aileron "
-            f"{math.degrees(abs(m.aileron_rad)):.1f}°"
-            for name, m in (("left", last.left), ("right", last.right)))
-        summary.advised_turn_rudder_rad = {"LEFT": abs(last.left.rudder_rad),
-                                           "RIGHT": abs(last.right.rudder_rad)}
+        summary.advised_turn_reason = next(
+            t.reason for t in reversed(usable)
+            if SIDE_NAMES[t.preferred_side] == summary.advised_turn_side)
     summary.invalid_advisories = sum(1 for s in data.spd if s.status.validity == INVALID)
     summary.perf_factor_final = data.spd[-1].perf_factor if data.spd else float("nan")
+
+
+def _turn_criteria(summary: MissionSummary, data: MissionData, ts: _Clock) -> None:
+    """Both criteria per side from the turn advisory in force when the first turn began (the
+    speed then is the turns' speed)."""
+    usable = [t for t in data.turn if t.status.validity != INVALID and t.preferred_side in (0, 1)]
+    if not usable:
+        return
+    start = summary.turns[0].start_s if summary.turns else math.inf
+    before = [t for t in usable if ts(t) <= start]
+    last = before[-1] if before else usable[-1]
+    summary.advised_turn_criteria = "; ".join(
+        f"{name}: Vmca at {math.degrees(abs(m.bank_rad)):.0f}° bank "
+        f"{m.min_control_tas_mps / KT:.0f} kt, coordinated-turn rudder "
+        f"{math.degrees(abs(m.rudder_rad)):.1f}°, aileron {math.degrees(abs(m.aileron_rad)):.1f}°"
+        for name, m in (("left", last.left), ("right", last.right)))
+    summary.advised_turn_rudder_rad = {"LEFT": abs(last.left.rudder_rad),
+                                       "RIGHT": abs(last.right.rudder_rad)}
 
 
 def _windows(summary: MissionSummary, first_turn: float,

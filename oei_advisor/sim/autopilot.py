@@ -91,7 +91,10 @@ class Gains:
     max_bank_int: float = 0.4
     speed_protection_margin_mps: float = 6.0
     k_speed_protection_per_s: float = 0.6
-    speed_protection_min_accel_mps2: float = 0.05
+    # "not gaining speed": below 0.01 m/s². At 0.05 the one-engine acceleration to the
+    # best-range speed (0.02-0.08 m/s² at MCT) counted as stuck: the aircraft dived 570 ft and
+    # climbed back, and took longer (900 s) than accelerating level (500 s) (issue 13)
+    speed_protection_min_accel_mps2: float = 0.01
     accel_filter_s: float = 2.0
     # speed -> throttle
     # tuned (issue 13) on the calibrated 737-300 one engine out at its endurance speed, where
