@@ -4,7 +4,7 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 224899999857
   starting_time:
-    nanoseconds_since_epoch: 1797396396707659483
+    nanoseconds_since_epoch: 1797397485868024349
   message_count: 14158
   topics_with_message_count:
   - topic_metadata:
@@ -190,7 +190,7 @@ rosbag2_bagfile_information:
   files:
   - path: bad_data_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797396396707659483
+      nanoseconds_since_epoch: 1797397485868024349
     duration:
       nanoseconds: 224899999857
     message_count: 14158
@@ -198,5 +198,5 @@ rosbag2_bagfile_information:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '12'
+    dropped_before_clock: '9'
   ros_distro: jazzy

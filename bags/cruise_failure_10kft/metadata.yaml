@@ -4,8 +4,8 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 299899999857
   starting_time:
-    nanoseconds_since_epoch: 1797396133211823225
-  message_count: 19329
+    nanoseconds_since_epoch: 1797397219612127781
+  message_count: 19328
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 303
+    message_count: 302
   - topic_metadata:
       name: /air_data
       type: oei_advisor_msgs/msg/AirData
@@ -190,13 +190,13 @@ rosbag2_bagfile_information:
   files:
   - path: cruise_failure_10kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797396133211823225
+      nanoseconds_since_epoch: 1797397219612127781
     duration:
       nanoseconds: 299899999857
-    message_count: 19329
+    message_count: 19328
   custom_data:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '4'
+    dropped_before_clock: '12'
   ros_distro: jazzy

@@ -4,7 +4,7 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 699899999857
   starting_time:
-    nanoseconds_since_epoch: 1797396251829955816
+    nanoseconds_since_epoch: 1797397339914342165
   message_count: 45088
   topics_with_message_count:
   - topic_metadata:
@@ -190,7 +190,7 @@ rosbag2_bagfile_information:
   files:
   - path: oei_loiter_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797396251829955816
+      nanoseconds_since_epoch: 1797397339914342165
     duration:
       nanoseconds: 699899999857
     message_count: 45088
@@ -198,5 +198,5 @@ rosbag2_bagfile_information:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '9'
+    dropped_before_clock: '12'
   ros_distro: jazzy
