@@ -18,6 +18,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TurnAdvisory.msg"
   "msg/ControlSurfaces.msg"
   "srv/SetEngineFailure.srv"
+  "srv/EvaluateCondition.srv"
+  "srv/PlanPatrol.srv"
   DEPENDENCIES std_msgs builtin_interfaces
 )
 

@@ -12,4 +12,4 @@ events:
   - {t_s: 420, turn: {heading_change_deg: -180, bank_deg: 20}}
   - {t_s: 600, turn: {heading_change_deg: 180, bank_deg: 20}}
   - {t_s: 780, set_objective: range}
-  - {t_s: 1500, end: true}
+  - {t_s: 1600, end: true}

@@ -59,3 +59,6 @@ bool altitude_holdable
 float64 driftdown_pressure_altitude_m # NaN when the present altitude can be held
 float64 driftdown_tas_mps             # NaN when the present altitude can be held
 float64 best_glide_tas_mps            # both engines out only: speed of best lift/drag, else NaN
+float64 headwind_mps                  # the headwind component best range used (+ against); NaN:
+                                      # still air (no wind input, or not usable: status says)
+builtin_interfaces/Time wind_stamp    # stamp of the wind sample used (0: none)

@@ -26,13 +26,16 @@ from oei_advisor.advisor.engine_out import (
 )
 from oei_advisor.advisor.input_checks import (
     DEFAULT_FUTURE_TOLERANCE_S,
+    WIND_TIMEOUT_S,
     check_age,
     check_air_data,
     check_airspeed,
     check_engine_state,
     check_stamp,
+    check_wind,
+    headwind_mps,
 )
-from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput
+from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput, WindInput
 from oei_advisor.advisor.perf_factor import FuelSample, PerfFactorEstimator
 from oei_advisor.advisor.turn_advice import TurnRecommendation, recommend_turn
 from oei_advisor.aircraft.loader import Aircraft, load_aircraft, usable_fuel_kg
@@ -45,6 +48,8 @@ from oei_advisor.perf.solution import ConditionSolution, FlightCondition, latera
 from oei_advisor.perf.turning import TurnSide
 
 T = TypeVar("T")
+HEADWIND_BUCKET_MPS = 0.5    # the analysis is kept per 0.5 m/s of headwind (best range moves
+                             # by ~0.05 % per m/s: well inside the replay tolerance)
 
 
 class Validity(enum.IntEnum):
@@ -107,6 +112,8 @@ class SpeedAdvice:
     shutdown_endurance_gain_fraction: float = float("nan")
     shutdown_altitude_holdable: bool = False
     best_glide_tas_mps: float = float("nan")
+    headwind_mps: float = float("nan")           # the headwind best range used (NaN: still air)
+    wind_stamp_s: float = float("nan")           # the wind sample it came from (NaN: none)
 
 
 @dataclass(frozen=True)
@@ -166,6 +173,9 @@ class Advisor:
         self.model = PerformanceModel(self.aircraft, self.variant)
         self._air = _InputSlot()
         self._engines = _InputSlot()
+        self._wind = _InputSlot()
+        # a what-if's headwind (the evaluate service), instead of the wind input
+        self.headwind_override_mps: float | None = None
         self._assessment: EngineAssessment | None = None
         self._engine_memory: dict[int, EngineMemory] = {}
         self._solutions: OrderedDict[tuple, ConditionSolution] = OrderedDict()
@@ -226,6 +236,32 @@ class Advisor:
         if stamp_ok and checks_ok:
             self._update_perf_factor(state, assessment)
         return changed
+
+    def update_wind(self, wind: WindInput, received_s: float | None = None) -> None:
+        """Store a wind sample (optional input; rules W1-W3 decide whether it is used)."""
+        self._accept(self._wind, wind, "wind", received_s)
+
+    def _headwind(self, air: AirDataInput) -> tuple[float, float, str, bool]:
+        """(headwind m/s, the wind's stamp, a note, whether it degrades the advice). No wind
+        input: still air, no note, as before the wind input existed."""
+        nan = float("nan")
+        if self.headwind_override_mps is not None:
+            return self.headwind_override_mps, nan, "", False
+        wind = self._wind.latest
+        if not isinstance(wind, WindInput):
+            return 0.0, nan, "", False
+        if self._wind.stamp_problem:
+            return 0.0, nan, f"wind ignored ({self._wind.stamp_problem}): still air", True
+        problems = check_wind(wind)
+        if problems:
+            return 0.0, nan, f"wind ignored ({'; '.join(problems)}): still air", True
+        age = air.stamp_s - wind.stamp_s
+        if abs(age) > WIND_TIMEOUT_S:
+            return 0.0, nan, (f"wind {age:.0f} s older than the air data (more than "
+                              f"{WIND_TIMEOUT_S:.0f} s): still air"), False
+        if not math.isfinite(air.heading_rad):
+            return 0.0, nan, "wind not used: the air data has no heading to resolve it", True
+        return headwind_mps(wind, air.heading_rad), wind.stamp_s, "", False
 
     def _sample_checks(self, sample: AirDataInput | EngineStateInput) -> list[str]:
         """The value rules (A1-A3, E1-E4) of one sample: a sample is immutable, so its verdict
@@ -423,27 +459,29 @@ class Advisor:
             cache.popitem(last=False)
         return sol
 
-    def _analysis(self, air: AirDataInput, eng: EngineStateInput,
-                  engine_out: EngineOut) -> tuple[PointAnalysis, PointAnalysis | None]:
+    def _analysis(self, air: AirDataInput, eng: EngineStateInput, engine_out: EngineOut,
+                  headwind: float = 0.0) -> tuple[PointAnalysis, PointAnalysis | None]:
         """The point analysis (and, with all engines running, the one-engine-out one), read off
-        the condition's solution; kept per condition and Mach bucket (the turn margins are at
-        the present speed)."""
+        the condition's solution; kept per condition, Mach bucket (the turn margins are at the
+        present speed) and headwind bucket (0.5 m/s: best range over the ground)."""
         usable = self._usable_fuel(eng)
         sol = self._solution(air, eng, engine_out, usable)
-        key = (id(sol), round(air.mach / 0.005), self.config.schedule)
+        headwind = round(headwind / HEADWIND_BUCKET_MPS) * HEADWIND_BUCKET_MPS
+        key = (id(sol), round(air.mach / 0.005), self.config.schedule, headwind)
         hit = self._cache.get(key)
         if hit is not None and hit[0].solution is sol:
             self._cache.move_to_end(key)
             return hit
         point = analyse_point(self.model, sol.condition.altitude_m, sol.condition.mass_kg,
                               engine_out, mach=air.mach, schedule=self.config.schedule,
-                              solution=sol)
+                              solution=sol, headwind_mps=headwind)
         shutdown = None
         if engine_out is EngineOut.NONE:
             oei = self._solution(air, eng, EngineOut.RIGHT, usable)
             shutdown = analyse_point(self.model, oei.condition.altitude_m,
                                      oei.condition.mass_kg, EngineOut.RIGHT, mach=air.mach,
-                                     schedule=self.config.schedule, solution=oei)
+                                     schedule=self.config.schedule, solution=oei,
+                                     headwind_mps=headwind)
         self._cache[key] = (point, shutdown)
         if len(self._cache) > self.cache_size:
             self._cache.popitem(last=False)
@@ -518,8 +556,11 @@ class Advisor:
                 pf: float) -> Advisories:
         engine_out = assessment.engine_out
         assert engine_out is not None
-        point, shutdown = self._analysis(air, eng, engine_out)
+        headwind, wind_stamp, wind_note, wind_degrades = self._headwind(air)
+        point, shutdown = self._analysis(air, eng, engine_out, headwind)
         notes: list[str] = list(assessment.transients) + list(assessment.notes)
+        if wind_note:
+            notes.append(wind_note)
         target_mach, target_alt, validity = self._target(point, assessment, notes)
         if assessment.transients:
             validity = Validity.DEGRADED
@@ -529,9 +570,13 @@ class Advisor:
         speed_notes, speed_validity = self._present_speed_notes(air, point.envelope)
         notes += speed_notes
         validity = max(validity, speed_validity)
+        if wind_degrades:
+            validity = max(validity, Validity.DEGRADED)
         status = Status(validity, "; ".join(notes))
         speed = self._speed_advice(stamp, status, point, shutdown, assessment, target_mach,
                                    target_alt, pf)
+        if math.isfinite(wind_stamp) or self.headwind_override_mps is not None:
+            speed = replace(speed, headwind_mps=headwind, wind_stamp_s=wind_stamp)
         trim = self._trim_advice(stamp, air, point, target_mach, target_alt)
         rec = self._per_point(point, "turn", lambda: recommend_turn(point.turn_margins))
         turn_status = Status(Validity.VALID, rec.reason) if rec.preferred is not TurnSide.NONE \

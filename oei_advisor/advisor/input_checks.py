@@ -22,6 +22,12 @@ Engine state (:func:`check_engine_state`)
       the aircraft file gives it;
   E3  N1, fuel flow and (when given) thrust finite and within the aircraft file's bounds.
 The running flags are cross-checked against N1 and fuel flow in ``engine_out``.
+Wind (:func:`check_wind`, optional input)
+  W1  the stamp rules S1-S3; used only while its stamp is within ``WIND_TIMEOUT_S`` of the air
+      data's (older: still air, and the advisory says so);
+  W2  east and north finite, the horizontal speed at most ``MAX_WIND_MPS`` (the strongest jet
+      streams are about 110 m/s); the vertical component is not used;
+  W3  the air data's heading finite (the headwind is the wind along it; no heading: not used).
 
 Fields the advisor does not use (and so does not check): AirData static pressure, static
 temperature, density, true and calibrated airspeed, angle of attack, sideslip, pitch and heading
@@ -32,7 +38,7 @@ from __future__ import annotations
 
 import math
 
-from oei_advisor.advisor.inputs import SIDE_LEFT, AirDataInput, EngineStateInput
+from oei_advisor.advisor.inputs import SIDE_LEFT, AirDataInput, EngineStateInput, WindInput
 from oei_advisor.aircraft.loader import Aircraft
 
 # The model's altitude range: ISA is coded to 20 km, the thrust table ends at 45 kft; the
@@ -46,6 +52,8 @@ MIN_AIRSPEED_OVER_STALL = 0.5
 # estimation errors, a lighter-than-typical cabin fit) before it is called impossible
 EMPTY_MASS_TOLERANCE_FRACTION = 0.05
 DEFAULT_FUTURE_TOLERANCE_S = 1.0
+MAX_WIND_MPS = 150.0
+WIND_TIMEOUT_S = 10.0      # an FMS wind estimate updates at about 1 Hz; older is not the wind
 
 
 def check_stamp(topic: str, stamp_s: float, reference_s: float | None,
@@ -107,6 +115,23 @@ def check_air_data(air: AirDataInput) -> list[str]:
         problems.append(f"air_data: vertical speed {air.vertical_speed_mps:.3g} m/s is beyond "
                         f"±{MAX_VERTICAL_SPEED_MPS:.0f} m/s")
     return problems
+
+
+def check_wind(wind: WindInput) -> list[str]:
+    """Rule W2."""
+    problems = _bad_numbers({"east": wind.east_mps, "north": wind.north_mps})
+    if problems:
+        return [f"wind: {p}" for p in problems]
+    speed = math.hypot(wind.east_mps, wind.north_mps)
+    if speed > MAX_WIND_MPS:
+        return [f"wind: {speed:.4g} m/s is beyond {MAX_WIND_MPS:.0f} m/s"]
+    return []
+
+
+def headwind_mps(wind: WindInput, heading_rad: float) -> float:
+    """The wind's component against the aircraft's heading (+ headwind, - tailwind): minus
+    the wind along the unit heading vector (sin ψ east, cos ψ north; ψ true, from north)."""
+    return -(wind.east_mps * math.sin(heading_rad) + wind.north_mps * math.cos(heading_rad))
 
 
 def check_airspeed(tas_mps: float, stall_tas_mps: float) -> list[str]:

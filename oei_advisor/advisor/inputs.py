@@ -48,3 +48,14 @@ class EngineStateInput:
     @property
     def total_fuel_flow_kgps(self) -> float:
         return sum(e.fuel_flow_kgps for e in self.engines)
+
+
+@dataclass(frozen=True)
+class WindInput:
+    """The wind's velocity (where the air moves TO), m/s, in an ENU frame: x east, y north,
+    z up (REP-103). Mirrors geometry_msgs/Vector3Stamped on the ``wind`` topic."""
+
+    stamp_s: float
+    east_mps: float
+    north_mps: float
+    up_mps: float = 0.0

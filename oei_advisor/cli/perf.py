@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from oei_advisor.advisor.input_checks import MAX_WIND_MPS
 from oei_advisor.advisor.turn_advice import recommend_turn
 from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft, variant_names
 from oei_advisor.perf.atmosphere import FT_TO_M, KT_TO_MPS, NM_TO_M
@@ -121,6 +122,8 @@ def point_problems(aircraft, args: argparse.Namespace) -> list[str]:
     if args.mach is not None and not (math.isfinite(args.mach) and
                                       MACH_RANGE[0] < args.mach <= MACH_RANGE[1]):
         problems.append(f"--mach {args.mach} is outside (0, {MACH_RANGE[1]}]")
+    if not (math.isfinite(args.headwind_mps) and abs(args.headwind_mps) <= MAX_WIND_MPS):
+        problems.append(f"--headwind-mps {args.headwind_mps} is outside ±{MAX_WIND_MPS:g}")
     if args.usable_fuel_kg is not None and not (
             math.isfinite(args.usable_fuel_kg) and
             0 <= args.usable_fuel_kg <= aircraft.mass.fuel_capacity_kg):
@@ -140,7 +143,8 @@ def cmd_point(args: argparse.Namespace) -> int:
     model = PerformanceModel(aircraft, args.model)
     p = analyse_point(model, args.alt_ft * FT_TO_M, args.mass_kg, EngineOut(args.engine_out),
                       usable_fuel_kg=args.usable_fuel_kg, fuel_on_board_kg=args.fuel_kg,
-                      mach=args.mach, turn_bank_rad=math.radians(args.turn_bank_deg))
+                      mach=args.mach, turn_bank_rad=math.radians(args.turn_bank_deg),
+                      headwind_mps=args.headwind_mps)
     if args.json:
         print(json.dumps(point_dict(p), indent=1))
         return 0
@@ -283,6 +287,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "above the max zero-fuel mass).")
     s.add_argument("--turn-bank-deg", type=float, default=20.0,
                    help="The bank angle of the turn margins, in degrees.")
+    s.add_argument("--headwind-mps", type=float, default=0.0,
+                   help="Headwind component (+ against, - behind): best range over the "
+                        "ground.")
     s.add_argument("--json", action="store_true", help="Print JSON (SI) instead of a table.")
     s.set_defaults(func=cmd_point)
 

@@ -222,11 +222,16 @@ def _breguet_arrays(sol: ConditionSolution, schedule: Schedule) -> CruiseResult:
 
 def optimum_of(sol: ConditionSolution, objective: Objective, envelope: SpeedEnvelope,
                schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
-               perf_factor: float = 1.0) -> Optimum:
+               perf_factor: float = 1.0, headwind_mps: float = 0.0) -> Optimum:
     """Best-range or best-endurance Mach within the usable speed range, read off the
     solution's Mach grid: the best grid point inside the range, the vertex of the parabola
     through it and its neighbours, clamped to the range; the figures there by quadratic
-    interpolation. With no fuel to burn the instantaneous optimum (Eq. 33 / Eq. 35)."""
+    interpolation. With no fuel to burn the instantaneous optimum (Eq. 33 / Eq. 35).
+
+    ``headwind_mps`` (+ against, - behind): best range maximises GROUND distance per kg, the
+    air range (Eq. 17) times (V - Vw)/V at each speed, so it rises with a headwind and falls
+    with a tailwind; its range and specific range are then ground figures. Endurance is time,
+    which no wind changes."""
     model, c = sol.model, sol.condition
     lo, hi = usable_speed_range(envelope, model)
     if not np.isfinite(lo):
@@ -242,6 +247,10 @@ def optimum_of(sol: ConditionSolution, objective: Objective, envelope: SpeedEnve
             1.0 / res.fuel_flow_kgps
     else:
         values = res.range_m if objective is Objective.RANGE else res.endurance_s
+    ground = objective is Objective.RANGE and headwind_mps != 0.0
+    if ground:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            values = values * np.maximum(1.0 - headwind_mps / stacked[0], 0.0)
     grid = sol.mach
     step = float(grid[1] - grid[0])
     i0 = max(math.ceil((lo - grid[0]) / step - 1e-9), 0)          # first grid point >= lo
@@ -255,6 +264,9 @@ def optimum_of(sol: ConditionSolution, objective: Objective, envelope: SpeedEnve
     mach = min(max(_parabolic_vertex(grid, values, i), lo), hi)
     j, w = quadratic_weights(grid, mach)
     tas, rng, end, sr, ff = (stacked[:, j - 1:j + 2] @ w).tolist()
+    if ground:
+        over_ground = max(1.0 - headwind_mps / tas, 0.0)
+        rng, sr = rng * over_ground, sr * over_ground
     tol = 2e-3
     limited = "low" if mach - lo < tol else ("high" if hi - mach < tol else "")
     return Optimum(objective, mach, tas, rng / perf_factor, end / perf_factor,

@@ -146,7 +146,8 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
                   schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
                   perf_factor: float = 1.0, residual_climb_mps: float = 0.0,
                   bank_toward_live_engine_rad: float | None = None,
-                  solution: ConditionSolution | None = None) -> PointAnalysis:
+                  solution: ConditionSolution | None = None,
+                  headwind_mps: float = 0.0) -> PointAnalysis:
     """Envelope + ceiling/drift-down + both optima + trim + turn margins at one condition:
     one solve (:func:`oei_advisor.perf.solution.solve`, or the ``solution`` given), every
     figure read off it.
@@ -154,7 +155,9 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
     ``usable_fuel_kg`` is the fuel to burn; by default the fuel on board
     (``fuel_on_board_kg``, else :func:`default_fuel_on_board_kg`) less the reserve
     (:func:`oei_advisor.aircraft.loader.usable_fuel_kg`). With no usable fuel the optima are
-    the instantaneous ones. The trim is evaluated at ``mach`` at the present altitude, or by
+    the instantaneous ones. ``headwind_mps``: best range over the ground (see
+    :func:`oei_advisor.perf.cruise.optimum_of`). The trim is evaluated at ``mach`` at the
+    present altitude, or by
     default at the best-range Mach, or, when the altitude cannot be held, at the drift-down
     speed at the level-off altitude (another condition: its own one-point solve); the turn at
     ``mach`` (default the best-range Mach).
@@ -170,7 +173,7 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
     env = envelope_of(sol)
     ceiling = ceiling_of(sol)
     dd = drift_down_of(sol, ceiling)
-    best_r = optimum_of(sol, Objective.RANGE, env, schedule, perf_factor)
+    best_r = optimum_of(sol, Objective.RANGE, env, schedule, perf_factor, headwind_mps)
     best_e = optimum_of(sol, Objective.ENDURANCE, env, schedule, perf_factor)
     trim_alt = cond.altitude_m
     if mach is None:

@@ -1,19 +1,65 @@
-"""A bag topic's messages, deserialised, streamed from the bag one topic at a time."""
+"""A bag topic's messages, decoded with the bag's OWN message definitions, streamed from the
+bag one topic at a time.
+
+The definitions come from the MCAP schema records (the full ``ros2msg`` texts rosbag2 and our
+writer store), registered in a rosbags type store made for that bag. So a bag recorded with an
+older or newer version of a message (issue 14 added fields to SpeedAdvisory), or by another
+project's nodes, still reads by field name; with the installed rclpy types it would not
+deserialise at all. The objects have the same field names as the rclpy messages.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Any
 
-from rclpy.serialization import deserialize_message
+from mcap.reader import make_reader
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-from oei_advisor.bag.reader import stream_topics
+from oei_advisor.bag.reader import bag_files, stream_topics
+
+SEPARATOR = "\n" + "=" * 80 + "\n"
 
 
-def topic_series(bag_path: str | Path, topics: dict[str, type]) -> dict[str, list[Any]]:
-    """{topic: [message, ...]} in log-time order, for the named topics only (one pass)."""
+def _interface_name(header: str) -> str:
+    """'MSG: pkg/Name' or 'MSG: pkg/msg/Name' -> 'pkg/msg/Name'."""
+    name = header.removeprefix("MSG:").strip()
+    return name if "/msg/" in name else name.replace("/", "/msg/", 1)
+
+
+def bag_typestore(bag_path: str | Path) -> Any:
+    """A type store holding every message definition the bag's files carry."""
+    store = get_typestore(Stores.ROS2_JAZZY)
+    texts: dict[str, str] = {}
+    for file in bag_files(bag_path):
+        with open(file, "rb") as f:
+            try:
+                summary = make_reader(f).get_summary()
+            except Exception:   # a damaged file: its schemas are read by the scan below
+                summary = None
+        if summary is not None:
+            for schema in summary.schemas.values():
+                texts.setdefault(schema.name, schema.data.decode(errors="replace"))
+    types: dict = {}
+    for name, text in texts.items():
+        main, *dependencies = text.split(SEPARATOR)
+        types.update(get_types_from_msg(main, name))
+        for section in dependencies:
+            header, _, body = section.partition("\n")
+            types.setdefault(_interface_name(header), get_types_from_msg(
+                body, _interface_name(header))[_interface_name(header)])
+    standard = set(store.fielddefs)
+    store.register({k: v for k, v in types.items() if k not in standard or
+                    k.startswith("oei_advisor_msgs/")})
+    return store
+
+
+def topic_series(bag_path: str | Path, topics: dict[str, type | str]) -> dict[str, list[Any]]:
+    """{topic: [message, ...]} in log-time order, for the named topics only (one pass),
+    decoded with the bag's own definitions (the dict's values are kept for the callers that
+    name the installed types; the bag's type name is what decodes)."""
     out: dict[str, list[Any]] = {t: [] for t in topics}
+    store = bag_typestore(bag_path)
     for m in stream_topics(bag_path, list(topics)):
-        out[m.topic].append(deserialize_message(m.data, topics[m.topic]))
+        out[m.topic].append(store.deserialize_cdr(m.data, m.type_name))
     return out
-

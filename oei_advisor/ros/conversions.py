@@ -6,6 +6,7 @@ import math
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Vector3Stamped
 from oei_advisor_msgs.msg import (
     AdvisoryStatus,
     AirData,
@@ -26,7 +27,7 @@ from oei_advisor.advisor.core import (
     TrimAdvice,
     TurnAdvice,
 )
-from oei_advisor.advisor.inputs import AirDataInput, EngineInput, EngineStateInput
+from oei_advisor.advisor.inputs import AirDataInput, EngineInput, EngineStateInput, WindInput
 from oei_advisor.perf.cruise import Optimum
 from oei_advisor.perf.point import TrimState
 from oei_advisor.perf.turning import SideMargins
@@ -80,6 +81,11 @@ def air_data_to_msg(air: object, frame_id: str = "base_link",
     return msg
 
 
+def wind_from_msg(msg: Vector3Stamped) -> WindInput:
+    """geometry_msgs/Vector3Stamped on ``wind``: the wind's velocity in ENU (x east, y north)."""
+    return WindInput(stamp_to_s(msg.header.stamp), msg.vector.x, msg.vector.y, msg.vector.z)
+
+
 def engine_state_to_msg(state: EngineStateInput, frame_id: str = "base_link") -> EngineState:
     msg = EngineState()
     msg.header.stamp = s_to_stamp(state.stamp_s)
@@ -131,6 +137,8 @@ def speed_to_msg(s: SpeedAdvice, frame_id: str = "base_link") -> SpeedAdvisory:
     msg.driftdown_pressure_altitude_m = s.driftdown_altitude_m
     msg.driftdown_tas_mps = s.driftdown_tas_mps
     msg.best_glide_tas_mps = s.best_glide_tas_mps
+    msg.headwind_mps = s.headwind_mps
+    msg.wind_stamp = s_to_stamp(s.wind_stamp_s)
     return msg
 
 

@@ -96,6 +96,7 @@ class Gains:
     # climbed back, and took longer (900 s) than accelerating level (500 s) (issue 13)
     speed_protection_min_accel_mps2: float = 0.01
     accel_filter_s: float = 2.0
+    trend_filter_s: float = 10.0      # the speed protection judges "not gaining" over ~10 s
     # speed -> throttle
     # tuned (issue 13) on the calibrated 737-300 one engine out at its endurance speed, where
     # the drag curve is flat and 0.05/0.01 let the speed swing ±1.5 m/s over ~100 s: with
@@ -129,6 +130,7 @@ class Autopilot:
     _i_rudder: float = 0.0
     _last_tas: float = float("nan")
     _speed_ref: float = float("nan")
+    _trend_mps2: float = 0.0
     _accel_mps2: float = 0.0
     bank_command_rad: float = 0.0
     vertical_speed_command_mps: float = 0.0
@@ -142,6 +144,8 @@ class Autopilot:
         """One control step: elevator, aileron, rudder and throttle for the targets."""
         if t.lateral_mode not in LATERAL_MODES:
             raise ValueError(f"lateral mode {t.lateral_mode!r} not in {LATERAL_MODES}")
+        if not math.isfinite(self._speed_ref):
+            self._speed_ref = t.tas_mps        # the first target is taken as it is
         elevator = self._elevator(s, t, dt)
         throttle = self._throttle(s, t, dt)
         aileron = self._aileron(s, t, dt)
@@ -159,9 +163,13 @@ class Autopilot:
         if math.isfinite(self._last_tas):
             raw = (s.tas_mps - self._last_tas) / dt if dt > 0 else 0.0
             self._accel_mps2 += (raw - self._accel_mps2) * min(dt / g.accel_filter_s, 1.0)
+            self._trend_mps2 += (raw - self._trend_mps2) * min(dt / g.trend_filter_s, 1.0)
         self._last_tas = s.tas_mps
-        deficit = t.tas_mps - s.tas_mps - g.speed_protection_margin_mps
-        if deficit > 0 and self._accel_mps2 < g.speed_protection_min_accel_mps2:
+        # against the slewed reference, not the target: when the target steps up, the speed
+        # is not yet "too slow" (a jump of 35 m/s read as a 29 m/s deficit at zero acceleration
+        # commanded an 18 m/s descent at once, and the pitch loop then hunted for 500 s)
+        deficit = self._speed_ref - s.tas_mps - g.speed_protection_margin_mps
+        if deficit > 0 and self._trend_mps2 < g.speed_protection_min_accel_mps2:
             vs_cmd = min(vs_cmd, -g.k_speed_protection_per_s * deficit)
         self.vertical_speed_command_mps = vs_cmd
         vs_err = vs_cmd - s.vertical_speed_mps
@@ -177,8 +185,6 @@ class Autopilot:
         """Autothrottle on true airspeed: a rate-limited reference, acceleration damping,
         conditional integration."""
         g = self.gains
-        if not math.isfinite(self._speed_ref):
-            self._speed_ref = s.tas_mps
         step = g.max_speed_ref_rate_mps2 * dt
         self._speed_ref += _clamp(t.tas_mps - self._speed_ref, -step, step)
         v_err = self._speed_ref - s.tas_mps
