@@ -48,6 +48,7 @@ from oei_advisor.perf.solution import ConditionSolution, FlightCondition, latera
 from oei_advisor.perf.turning import TurnSide
 
 T = TypeVar("T")
+DEFAULT_WHAT_IF_MACH = 0.45   # a what-if "at the advised speed" is first computed here
 HEADWIND_BUCKET_MPS = 0.5    # the analysis is kept per 0.5 m/s of headwind (best range moves
                              # by ~0.05 % per m/s: well inside the replay tolerance)
 
@@ -167,10 +168,12 @@ class Advisor:
     aircraft: Aircraft | None = None
     variant: str = "corrected"
     cache_size: int = 64
+    model: PerformanceModel | None = None      # share another advisor's (the what-if probe)
 
     def __post_init__(self) -> None:
         self.aircraft = self.aircraft or load_aircraft()
-        self.model = PerformanceModel(self.aircraft, self.variant)
+        if self.model is None:
+            self.model = PerformanceModel(self.aircraft, self.variant)
         self._air = _InputSlot()
         self._engines = _InputSlot()
         self._wind = _InputSlot()
@@ -188,6 +191,50 @@ class Advisor:
                                         self.config.perf_factor_value,
                                         self.config.perf_factor_tau_s)
         self.last_engine_out: EngineOut | None = None
+
+    # -- what if ----------------------------------------------------------------------------
+    def evaluate(self, air: AirDataInput, eng: EngineStateInput, objective: Objective,
+                 headwind: float = 0.0) -> Advisories:
+        """What if: the advisories for a condition the caller describes, by the same model and
+        validity rules, on a probe advisor of its own: the live inputs, engine memory, perf
+        factor estimate and caches are not touched (the probe shares only the model, whose
+        solved tables are pure functions of the condition). The live perf factor is applied.
+        ``air.mach`` 0 (or NaN): at the advised speed (computed, then evaluated there)."""
+        probe = self._probe_advisor()
+        probe.reset_inputs()
+        pf = min(max(self.perf.factor, probe.perf.min_factor), probe.perf.max_factor)
+        probe.config = self.config
+        probe.reconfigure(objective=objective, perf_factor_mode="fixed", perf_factor_value=pf)
+        probe.headwind_override_mps = headwind
+        at_advised = not (math.isfinite(air.mach) and air.mach > 0)
+        first = replace(air, mach=DEFAULT_WHAT_IF_MACH) if at_advised else air
+        now = max(first.stamp_s, eng.stamp_s)
+        probe.update_engine_state(eng)
+        probe.update_air_data(first)
+        result = probe.compute(now)
+        target = result.speed.target_mach
+        if at_advised and math.isfinite(target) and target > 0:
+            later = replace(first, stamp_s=first.stamp_s + 1e-3, mach=target)
+            probe.update_air_data(later)
+            result = probe.compute(max(later.stamp_s, now))
+        return result
+
+    def _probe_advisor(self) -> Advisor:
+        probe = self.__dict__.get("_probe")
+        if probe is None:
+            probe = Advisor(self.config, self.aircraft, self.variant, self.cache_size,
+                            model=self.model)
+            self._probe = probe
+        return probe
+
+    def reset_inputs(self) -> None:
+        """Forget every input and what was learnt from them (not the solved caches)."""
+        self._air, self._engines, self._wind = _InputSlot(), _InputSlot(), _InputSlot()
+        self._assessment = None
+        self._engine_memory = {}
+        self._checked = {}
+        self._diagnostics_memo = None
+        self.last_engine_out = None
 
     # -- configuration ---------------------------------------------------------------------
     def reconfigure(self, **changes: object) -> None:

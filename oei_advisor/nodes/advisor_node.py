@@ -20,7 +20,9 @@ from typing import Any
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import Vector3Stamped
 from oei_advisor_msgs.msg import AirData, EngineState, SpeedAdvisory, TrimAdvisory, TurnAdvisory
+from oei_advisor_msgs.srv import EvaluateCondition, PlanPatrol
 from rcl_interfaces.msg import (
     FloatingPointRange,
     ParameterDescriptor,
@@ -37,6 +39,7 @@ from rclpy.qos import (
 )
 
 from oei_advisor.advisor.core import Advisor, AdvisorConfig
+from oei_advisor.advisor.patrol import plan_patrol
 from oei_advisor.advisor.perf_factor import MODES as PERF_FACTOR_MODES
 from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft, variant_names
 from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
@@ -47,8 +50,12 @@ from oei_advisor.ros.conversions import (
     air_data_from_msg,
     diagnostics_to_msg,
     engine_state_from_msg,
+    fill_patrol_response,
     invalid_msgs,
+    patrol_request,
     s_to_stamp,
+    what_if_inputs,
+    wind_from_msg,
 )
 
 # Latched advisories: a display that starts late gets the last one at once.
@@ -127,6 +134,9 @@ class AdvisorNode(Node):
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_subscription(AirData, "air_data", self._on_air_data, INPUT_QOS)
         self.create_subscription(EngineState, "engine_state", self._on_engine_state, INPUT_QOS)
+        self.create_subscription(Vector3Stamped, "wind", self._on_wind, INPUT_QOS)
+        self.create_service(EvaluateCondition, "advisor/evaluate", self._on_evaluate)
+        self.create_service(PlanPatrol, "advisor/plan_patrol", self._on_plan_patrol)
         self.timer = self.create_timer(1.0 / self.get_parameter("advisory_rate_hz").value,
                                        self.publish_advisories)
         # the watchdog runs on the steady clock: it fires even when sim time stands still
@@ -228,6 +238,34 @@ class AdvisorNode(Node):
                                                    received_s=self._now_s())
         if changed or self.publish_on_input:   # engine configuration changed: at once
             self.publish_advisories()
+
+    def _on_wind(self, msg: Vector3Stamped) -> None:
+        self.advisor.update_wind(wind_from_msg(msg), received_s=self._now_s())
+
+    # -- services --------------------------------------------------------------------------
+    def _on_evaluate(self, req: EvaluateCondition.Request, resp: EvaluateCondition.Response
+                     ) -> EvaluateCondition.Response:
+        """What if (advisor/evaluate): the live advisories and perf factor are not touched."""
+        now_s = self._now_s()
+        try:
+            objective = Objective(int(req.objective))
+            air, eng = what_if_inputs(req, now_s, self.advisor.aircraft.propulsion.engine_sides)
+            result = self.advisor.evaluate(air, eng, objective, float(req.headwind_mps))
+            resp.speed = advisory_speed_msg(result, self.frame_id)
+            resp.trim, resp.turn = advisory_trim_turn_msgs(result, self.frame_id)
+        except Exception as exc:      # a bad request is answered, never a crash
+            reason = f"what-if not evaluated: {type(exc).__name__}: {exc}"
+            resp.speed, resp.trim, resp.turn, _ = invalid_msgs(reason, now_s, self.frame_id)
+        return resp
+
+    def _on_plan_patrol(self, req: PlanPatrol.Request, resp: PlanPatrol.Response
+                        ) -> PlanPatrol.Response:
+        try:
+            plan = plan_patrol(self.advisor.model, patrol_request(req))
+        except Exception as exc:
+            from oei_advisor.advisor.patrol import PatrolPlan
+            plan = PatrolPlan(False, f"patrol not planned: {type(exc).__name__}: {exc}")
+        return fill_patrol_response(plan, resp)
 
     def publish_advisories(self, watchdog_reason: str = "") -> None:
         """Compute and publish. The speed advisory goes first (what the latency is measured

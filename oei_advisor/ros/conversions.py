@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -27,7 +28,15 @@ from oei_advisor.advisor.core import (
     TrimAdvice,
     TurnAdvice,
 )
-from oei_advisor.advisor.inputs import AirDataInput, EngineInput, EngineStateInput, WindInput
+from oei_advisor.advisor.inputs import (
+    SIDE_LEFT,
+    SIDE_RIGHT,
+    AirDataInput,
+    EngineInput,
+    EngineStateInput,
+    WindInput,
+)
+from oei_advisor.advisor.patrol import PatrolPlan, PatrolRequest
 from oei_advisor.perf.cruise import Optimum
 from oei_advisor.perf.point import TrimState
 from oei_advisor.perf.turning import SideMargins
@@ -235,3 +244,47 @@ def invalid_msgs(reason: str, now_s: float, frame_id: str = "base_link"
         msg.header.frame_id = frame_id
     diag = diagnostics_to_msg((DiagnosticEntry("oei_advisor: advisory", 2, reason),), stamp)
     return speed, trim, turn, diag
+
+
+# -- services (issue 14) ----------------------------------------------------------------------
+SIDE_INDEX = {"left": SIDE_LEFT, "right": SIDE_RIGHT}
+WHAT_IF_RUNNING_N1 = 0.85           # a running engine as the what-if describes it: plausible
+WHAT_IF_RUNNING_FUEL_FLOW_KGPS = 0.5  # N1 and fuel flow, so the running-flag cross-check holds
+WHAT_IF_STOPPED_N1 = 0.10
+
+
+def what_if_inputs(req: Any, stamp_s: float, sides: tuple[str, ...]
+                   ) -> tuple[AirDataInput, EngineStateInput]:
+    """EvaluateCondition's request as the two input samples the core judges (ISA, level,
+    wings level; the running flags with a plausible N1 and fuel flow each)."""
+    air = AirDataInput(stamp_s, float(req.pressure_altitude_m), float(req.mach))
+    engines = tuple(
+        EngineInput(i, SIDE_INDEX[sides[i]] if i < len(sides) else i, bool(on),
+                    WHAT_IF_RUNNING_N1 if on else WHAT_IF_STOPPED_N1,
+                    WHAT_IF_RUNNING_FUEL_FLOW_KGPS if on else 0.0, windmilling=not on)
+        for i, on in enumerate(req.engine_operative))
+    eng = EngineStateInput(stamp_s, engines, float(req.fuel_mass_kg), float(req.gross_mass_kg))
+    return air, eng
+
+
+def patrol_request(req: Any) -> PatrolRequest:
+    return PatrolRequest(
+        float(req.gross_mass_kg), float(req.fuel_mass_kg), float(req.reserve_fuel_kg),
+        float(req.cruise_pressure_altitude_m), float(req.station_pressure_altitude_m),
+        float(req.distance_to_station_m), float(req.distance_station_to_base_m),
+        float(req.headwind_to_station_mps), float(req.headwind_to_base_mps))
+
+
+def fill_patrol_response(plan: PatrolPlan, resp: Any) -> Any:
+    resp.status = AdvisoryStatus(
+        validity=AdvisoryStatus.VALID if plan.feasible else AdvisoryStatus.INVALID,
+        reason=plan.reason)
+    resp.transit_fuel_kg = plan.transit_fuel_kg
+    resp.loiter_fuel_kg = plan.loiter_fuel_kg
+    resp.return_fuel_kg = plan.return_fuel_kg
+    resp.bingo_fuel_kg = plan.bingo_fuel_kg
+    resp.time_on_station_all_engines_s = plan.time_on_station_all_engines_s
+    resp.time_on_station_one_engine_shut_down_s = plan.time_on_station_one_engine_shut_down_s
+    resp.recommended_engines_on_station = plan.recommended_engines_on_station
+    resp.reason = plan.reason
+    return resp
