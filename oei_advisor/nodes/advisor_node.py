@@ -29,6 +29,7 @@ from rcl_interfaces.msg import (
     SetParametersResult,
 )
 from rclpy.clock import Clock, ClockType
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import (
@@ -39,7 +40,7 @@ from rclpy.qos import (
 )
 
 from oei_advisor.advisor.core import Advisor, AdvisorConfig
-from oei_advisor.advisor.patrol import plan_patrol
+from oei_advisor.advisor.patrol import PatrolPlan, plan_patrol
 from oei_advisor.advisor.perf_factor import MODES as PERF_FACTOR_MODES
 from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft, variant_names
 from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
@@ -115,12 +116,20 @@ PARAMETERS: dict[str, tuple[Any, str, dict]] = {
 }
 
 
-class AdvisorNode(Node):
-    def __init__(self, **kwargs: Any) -> None:
-        super().__init__("oei_advisor", **kwargs)
+class AdvisorRuntime:
+    """The advisor's node behaviour, shared by the plain node (:class:`AdvisorNode`) and the
+    managed one (:class:`LifecycleAdvisorNode`): bring-up, the inputs, the services, the
+    publishing. Publishes only while ``active`` (the plain node is always active)."""
+
+    active: bool = True
+
+    def _declare(self) -> None:
         for name, (default, text, extra) in PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(description=text, **extra))
         self.add_on_set_parameters_callback(self._on_set_parameters)
+
+    def _bring_up(self, lifecycle: bool = False) -> None:
+        """Everything the node holds: the core, publishers, subscriptions, services, timers."""
         path = self.get_parameter("aircraft_file").value or None
         variant = self.get_parameter("model_variant").value
         aircraft = load_aircraft(path)
@@ -128,15 +137,20 @@ class AdvisorNode(Node):
         self.advisor = Advisor(self._config_from_parameters({}), aircraft, variant)
         self.frame_id = self.get_parameter("frame_id").value
         self.publish_on_input = bool(self.get_parameter("publish_on_input").value)
-        self.pub_speed = self.create_publisher(SpeedAdvisory, "advisor/speed", ADVISORY_QOS)
-        self.pub_trim = self.create_publisher(TrimAdvisory, "advisor/trim", ADVISORY_QOS)
-        self.pub_turn = self.create_publisher(TurnAdvisory, "advisor/turn", ADVISORY_QOS)
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self.create_subscription(AirData, "air_data", self._on_air_data, INPUT_QOS)
-        self.create_subscription(EngineState, "engine_state", self._on_engine_state, INPUT_QOS)
-        self.create_subscription(Vector3Stamped, "wind", self._on_wind, INPUT_QOS)
-        self.create_service(EvaluateCondition, "advisor/evaluate", self._on_evaluate)
-        self.create_service(PlanPatrol, "advisor/plan_patrol", self._on_plan_patrol)
+        publisher = self.create_lifecycle_publisher if lifecycle else self.create_publisher
+        self.pub_speed = publisher(SpeedAdvisory, "advisor/speed", ADVISORY_QOS)
+        self.pub_trim = publisher(TrimAdvisory, "advisor/trim", ADVISORY_QOS)
+        self.pub_turn = publisher(TurnAdvisory, "advisor/turn", ADVISORY_QOS)
+        self.pub_diag = publisher(DiagnosticArray, "/diagnostics", 10)
+        self._publishers_held = [self.pub_speed, self.pub_trim, self.pub_turn, self.pub_diag]
+        self._subscriptions_held = [
+            self.create_subscription(AirData, "air_data", self._on_air_data, INPUT_QOS),
+            self.create_subscription(EngineState, "engine_state", self._on_engine_state,
+                                     INPUT_QOS),
+            self.create_subscription(Vector3Stamped, "wind", self._on_wind, INPUT_QOS)]
+        self._services_held = [
+            self.create_service(EvaluateCondition, "advisor/evaluate", self._on_evaluate),
+            self.create_service(PlanPatrol, "advisor/plan_patrol", self._on_plan_patrol)]
         self.timer = self.create_timer(1.0 / self.get_parameter("advisory_rate_hz").value,
                                        self.publish_advisories)
         # the watchdog runs on the steady clock: it fires even when sim time stands still
@@ -147,6 +161,9 @@ class AdvisorNode(Node):
         self.watchdog = self.create_timer(WATCHDOG_PERIOD_S, self._watchdog, clock=self._steady)
         self._last_diagnostics: tuple | None = None
         self._last_diag_steady_s = -1e9
+        # diagnostics name the node when it runs in a namespace (two advisors, one /diagnostics)
+        ns = self.get_namespace()
+        self._diag_prefix = "" if ns in ("", "/") else f"{ns.strip('/')}/"
         # the start-up objects (aircraft data, tables, rclpy's own) never become garbage:
         # frozen, the collector stops re-scanning them, and its pauses shrink from
         # milliseconds to tens of microseconds (the latency tail, `make bench`)
@@ -155,6 +172,25 @@ class AdvisorNode(Node):
         self.get_logger().info(
             f"OEI advisor up: {self.advisor.aircraft.name}, model '{variant}', objective "
             f"{self.get_parameter('objective').value}")
+
+    def _tear_down(self) -> None:
+        """Undo :meth:`_bring_up` (the managed node's cleanup)."""
+        if not hasattr(self, "advisor"):
+            return
+        for timer in (self.timer, self.watchdog):
+            timer.cancel()
+            self.destroy_timer(timer)
+        for srv in self._services_held:
+            self.destroy_service(srv)
+        for sub in self._subscriptions_held:
+            self.destroy_subscription(sub)
+        for pub in self._publishers_held:
+            if hasattr(self, "destroy_lifecycle_publisher") and \
+                    type(pub).__name__ == "LifecyclePublisher":
+                self.destroy_lifecycle_publisher(pub)
+            else:
+                self.destroy_publisher(pub)
+        del self.advisor
 
     # -- parameters ------------------------------------------------------------------------
     def _value(self, overrides: dict[str, Any], name: str) -> Any:
@@ -223,6 +259,9 @@ class AdvisorNode(Node):
 
     def _watchdog(self) -> None:
         """On the steady clock: speak up when the ROS clock or the regular timer is silent."""
+        if not self.active:
+            self._last_publish_steady_s = self._steady_s()
+            return
         problem = self.clock_problem()
         period = 1.0 / float(self.get_parameter("advisory_rate_hz").value)
         silent = self._steady_s() - self._last_publish_steady_s
@@ -247,6 +286,10 @@ class AdvisorNode(Node):
                      ) -> EvaluateCondition.Response:
         """What if (advisor/evaluate): the live advisories and perf factor are not touched."""
         now_s = self._now_s()
+        if not self.active:
+            reason = "the advisor is inactive (lifecycle): what-if not evaluated"
+            resp.speed, resp.trim, resp.turn, _ = invalid_msgs(reason, now_s, self.frame_id)
+            return resp
         try:
             objective = Objective(int(req.objective))
             air, eng = what_if_inputs(req, now_s, self.advisor.aircraft.propulsion.engine_sides)
@@ -260,10 +303,12 @@ class AdvisorNode(Node):
 
     def _on_plan_patrol(self, req: PlanPatrol.Request, resp: PlanPatrol.Response
                         ) -> PlanPatrol.Response:
+        if not self.active:
+            return fill_patrol_response(PatrolPlan(
+                False, "the advisor is inactive (lifecycle): patrol not planned"), resp)
         try:
             plan = plan_patrol(self.advisor.model, patrol_request(req))
         except Exception as exc:
-            from oei_advisor.advisor.patrol import PatrolPlan
             plan = PatrolPlan(False, f"patrol not planned: {type(exc).__name__}: {exc}")
         return fill_patrol_response(plan, resp)
 
@@ -271,6 +316,8 @@ class AdvisorNode(Node):
         """Compute and publish. The speed advisory goes first (what the latency is measured
         on), then trim and turn; /diagnostics when its content changes, else once a second
         (diagnostic_updater's rate: its building and sending cost as much as the advisory)."""
+        if not self.active:                    # a managed node publishes nothing inactive
+            return
         now_s = self._now_s()
         problem = self.clock_problem()
         if watchdog_reason and not problem and watchdog_reason.startswith("no advisory"):
@@ -294,12 +341,19 @@ class AdvisorNode(Node):
         if result.diagnostics != self._last_diagnostics or \
                 steady - self._last_diag_steady_s >= DIAGNOSTICS_PERIOD_S:
             try:
-                self.pub_diag.publish(diagnostics_to_msg(result.diagnostics, s_to_stamp(now_s)))
+                self.pub_diag.publish(self._named(diagnostics_to_msg(result.diagnostics,
+                                                                     s_to_stamp(now_s))))
             except Exception as exc:
                 self._publish_unbuildable(exc, now_s, speed_sent=True)
                 return
             self._last_diagnostics = result.diagnostics
             self._last_diag_steady_s = steady
+
+    def _named(self, msg: DiagnosticArray) -> DiagnosticArray:
+        if self._diag_prefix:
+            for status in msg.status:
+                status.name = self._diag_prefix + status.name
+        return msg
 
     def _publish_unbuildable(self, exc: Exception, now_s: float, speed_sent: bool = False
                              ) -> None:
@@ -309,9 +363,56 @@ class AdvisorNode(Node):
         self.pub_speed.publish(speed)          # a bad speed advisory sent before is corrected
         self.pub_trim.publish(trim)
         self.pub_turn.publish(turn)
-        self.pub_diag.publish(diag)
+        self.pub_diag.publish(self._named(diag))
         self._last_diagnostics = None
         self._last_publish_steady_s = self._steady_s()
+
+
+class AdvisorNode(Node, AdvisorRuntime):
+    """The plain node (the default): up and publishing from start-up."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("oei_advisor", **kwargs)
+        self._declare()
+        self._bring_up()
+
+
+class LifecycleAdvisorNode(LifecycleNode, AdvisorRuntime):
+    """The managed node (``--lifecycle``): a mission stack's lifecycle manager configures
+    (loads the aircraft and builds the core, publishers, services), activates (publishing
+    and serving), deactivates (silent: nothing published, services answer INVALID) and
+    cleans it up (everything destroyed)."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("oei_advisor", **kwargs)
+        self.active = False
+        self._declare()
+
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        try:
+            self._bring_up(lifecycle=True)
+        except (AircraftDataError, ValueError) as exc:
+            self.get_logger().error(f"configure failed: {exc}")
+            return TransitionCallbackReturn.FAILURE
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.active = True
+        return super().on_activate(state)
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.active = False
+        return super().on_deactivate(state)
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.active = False
+        self._tear_down()
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.active = False
+        self._tear_down()
+        return TransitionCallbackReturn.SUCCESS
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -319,13 +420,16 @@ def main(argv: list[str] | None = None) -> int:
     parser = node_parser("oei-advisor-node", "Run the OEI performance advisor: air_data and "
                          "engine_state in, advisor/speed, advisor/trim, advisor/turn and "
                          "/diagnostics out.", PARAMETERS)
+    parser.add_argument("--lifecycle", action="store_true",
+                        help="run as a managed (lifecycle) node: it starts unconfigured and "
+                        "publishes only once configured and activated")
     parser.add_argument("--executor", choices=("single", "events"), default="single",
                         help="rclpy executor: the SingleThreadedExecutor, or rclpy's "
                         "experimental EventsExecutor (lower dispatch overhead)")
     args = parser.parse_args(own)
     spin = spin_events if args.executor == "events" else rclpy.spin
-    return run_node("oei-advisor-node", full, AdvisorNode, spin,
-                    (AircraftDataError, ValueError))
+    cls = LifecycleAdvisorNode if args.lifecycle else AdvisorNode
+    return run_node("oei-advisor-node", full, cls, spin, (AircraftDataError, ValueError))
 
 
 def spin_events(node: Node) -> None:
