@@ -41,6 +41,7 @@ setup(
             "oei-mission = oei_advisor.cli.mission:main",
             "oei-demo = oei_advisor.cli.demo:main",
             "oei-sim-check = oei_advisor.cli.sim_check:main",
+            "oei-report = oei_advisor.cli.report:main",
         ],
     },
 )

@@ -1,0 +1,78 @@
+"""Issue 14: oei-report writes the report for any bag with the input topics, recorded by
+anyone: here a bag written by another writer (mcap-ros2-support), with only the two inputs,
+under a namespace, and without advisories, control surfaces or the scenario origin."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+from mcap_ros2.writer import Writer
+from rosbags.highlevel import AnyReader
+
+from oei_advisor.bag.msgdefs import full_definition
+from ros_harness import VENV_BIN
+
+ROOT = Path(__file__).resolve().parents[1]
+SAMPLE = ROOT / "bags" / "cruise_failure_10kft"        # the right engine fails at 30 s
+
+
+def _as_dict(msg) -> dict:
+    """A rosbags message as the plain dict mcap-ros2-support's writer encodes."""
+    if hasattr(msg, "__dataclass_fields__"):
+        return {k: _as_dict(getattr(msg, k)) for k in msg.__dataclass_fields__
+                if k != "__msgtype__"}
+    if isinstance(msg, (list, tuple)):
+        return [_as_dict(m) for m in msg]
+    if hasattr(msg, "tolist"):
+        return msg.tolist()
+    return msg
+
+
+def _foreign_bag(path: Path) -> None:
+    with AnyReader([SAMPLE]) as reader, open(path, "wb") as f:
+        w = Writer(f)
+        schemas = {t: w.register_msgdef(t, full_definition(t))
+                   for t in ("oei_advisor_msgs/msg/AirData", "oei_advisor_msgs/msg/EngineState")}
+        conns = [c for c in reader.connections if c.topic in ("/air_data", "/engine_state")]
+        for conn, t_ns, raw in reader.messages(connections=conns):
+            msg = reader.deserialize(raw, conn.msgtype)
+            w.write_message(f"/ac1{conn.topic}", schemas[conn.msgtype], _as_dict(msg), t_ns)
+        w.finish()
+
+
+def test_report_for_a_foreign_bag(tmp_path: Path) -> None:
+    bag = tmp_path / "foreign.mcap"
+    _foreign_bag(bag)
+    out = tmp_path / "report"
+    proc = subprocess.run([str(VENV_BIN / "oei-report"), str(bag), "-o", str(out),
+                           "--topic", "/air_data=/ac1/air_data",
+                           "--topic", "/engine_state=/ac1/engine_state"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    page = (out / "report.md").read_text()
+    assert "advised turn side | LEFT" in page          # advisories computed offline
+    assert "first sample" in page                      # no scenario origin in this bag
+    for png in ("speed.png", "controls.png"):
+        assert (out / png).read_bytes()[:4] == b"\x89PNG"
+    # the failure, as the bag's inputs show it: the first sample with an engine down
+    shut = next(line for line in page.splitlines() if line.startswith("| engine shut down"))
+    with AnyReader([SAMPLE]) as reader:
+        conn = [c for c in reader.connections if c.topic == "/engine_state"]
+        stamps = []
+        for c, _, raw in reader.messages(connections=conn):
+            m = reader.deserialize(raw, c.msgtype)
+            stamps.append((m.header.stamp.sec + m.header.stamp.nanosec * 1e-9,
+                           all(e.running for e in m.engines)))
+    first = stamps[0][0]
+    down = next(t for t, ok in stamps if not ok)
+    assert f"{down - first:.1f} s" in shut
+
+
+def test_report_refuses_what_is_not_a_bag(tmp_path: Path) -> None:
+    junk = tmp_path / "junk.mcap"
+    junk.write_bytes(b"not an mcap file")
+    proc = subprocess.run([str(VENV_BIN / "oei-report"), str(junk), "-o", str(tmp_path / "r")],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2 and "oei-report" in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
