@@ -4,7 +4,7 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 299899999857
   starting_time:
-    nanoseconds_since_epoch: 1797397219612127781
+    nanoseconds_since_epoch: 1797397988517687082
   message_count: 19328
   topics_with_message_count:
   - topic_metadata:
@@ -190,7 +190,7 @@ rosbag2_bagfile_information:
   files:
   - path: cruise_failure_10kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797397219612127781
+      nanoseconds_since_epoch: 1797397988517687082
     duration:
       nanoseconds: 299899999857
     message_count: 19328
@@ -198,5 +198,5 @@ rosbag2_bagfile_information:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '12'
+    dropped_before_clock: '9'
   ros_distro: jazzy

@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 239899999857
+    nanoseconds: 239899999856
   starting_time:
-    nanoseconds_since_epoch: 1797397286205661535
+    nanoseconds_since_epoch: 1797398053548447371
   message_count: 15465
   topics_with_message_count:
   - topic_metadata:
@@ -190,9 +190,9 @@ rosbag2_bagfile_information:
   files:
   - path: driftdown_20kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797397286205661535
+      nanoseconds_since_epoch: 1797398053548447371
     duration:
-      nanoseconds: 239899999857
+      nanoseconds: 239899999856
     message_count: 15465
   custom_data:
     lost_samples: '0'

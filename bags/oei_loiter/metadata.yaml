@@ -4,8 +4,8 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 699899999857
   starting_time:
-    nanoseconds_since_epoch: 1797397339914342165
-  message_count: 45088
+    nanoseconds_since_epoch: 1797398107803759575
+  message_count: 45087
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 702
+    message_count: 701
   - topic_metadata:
       name: /air_data
       type: oei_advisor_msgs/msg/AirData
@@ -190,13 +190,13 @@ rosbag2_bagfile_information:
   files:
   - path: oei_loiter_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797397339914342165
+      nanoseconds_since_epoch: 1797398107803759575
     duration:
       nanoseconds: 699899999857
-    message_count: 45088
+    message_count: 45087
   custom_data:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '12'
+    dropped_before_clock: '8'
   ros_distro: jazzy
