@@ -17,6 +17,8 @@
        mcap-ros2-support and rosbags. They come from requirements.lock (README,
        "Packaging"). -->
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>oei_advisor_msgs</exec_depend>

@@ -42,6 +42,7 @@ setup(
             "oei-demo = oei_advisor.cli.demo:main",
             "oei-sim-check = oei_advisor.cli.sim_check:main",
             "oei-report = oei_advisor.cli.report:main",
+            "oei-foxglove = oei_advisor.nodes.foxglove_node:main",
         ],
     },
 )

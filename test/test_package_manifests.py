@@ -20,6 +20,8 @@ ROSDEP_KEYS = {
     "rich": "python3-rich",
     "rclpy": "rclpy",
     "std_msgs": "std_msgs",
+    "geometry_msgs": "geometry_msgs",
+    "lifecycle_msgs": "lifecycle_msgs",
     "diagnostic_msgs": "diagnostic_msgs",
     "rosgraph_msgs": "rosgraph_msgs",
     "builtin_interfaces": "builtin_interfaces",
@@ -32,7 +34,7 @@ ROSDEP_KEYS = {
 # no rosdep key exists for these (issue 12: the "-pip" keys we had declared were invented):
 # they must be pinned in requirements.lock and named in the README as pip-only
 PIP_ONLY = {"jsbsim": "jsbsim", "mcap": "mcap", "mcap_ros2": "mcap-ros2-support",
-            "zstandard": "zstandard", "rosbags": "rosbags"}
+            "zstandard": "zstandard", "rosbags": "rosbags", "foxglove": "foxglove-sdk"}
 
 
 def _imports(package_dir: Path) -> set[str]:

@@ -8,10 +8,10 @@ import subprocess
 from pathlib import Path
 
 from mcap_ros2.writer import Writer
+from ros_harness import VENV_BIN
 from rosbags.highlevel import AnyReader
 
 from oei_advisor.bag.msgdefs import full_definition
-from ros_harness import VENV_BIN
 
 ROOT = Path(__file__).resolve().parents[1]
 SAMPLE = ROOT / "bags" / "cruise_failure_10kft"        # the right engine fails at 30 s

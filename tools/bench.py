@@ -17,10 +17,13 @@
   player_timing  the player's send-interval error at rate 1 (p50, p99)
   writer      our bag writer against rosbags' MCAP writer
   fuzz        tools/fuzz_advisor.py: 10,000 malformed inputs against a live node
+  services    advisor/evaluate and advisor/plan_patrol over DDS: call -> response (median,
+              p90; varied conditions, after one warm-up call each)
 
 Every figure is printed and also written, with its key, to out/bench/bench.json (the keys of
 issue 11: compute_aeo_ms, compute_oei_ms, core_per_input_ms, latency_p50_ms, latency_p99_ms,
-hop_p50_ms, hop_p99_ms, replay_x, sweep_s, bridge_x, recorder_msgps, rclpy_ceiling_msgps).
+hop_p50_ms, hop_p99_ms, replay_x, sweep_s, bridge_x, recorder_msgps, rclpy_ceiling_msgps;
+issue 14: evaluate_p50_ms, plan_patrol_p50_ms).
 """
 
 from __future__ import annotations
@@ -420,6 +423,58 @@ def bench_fuzz() -> None:
            f"ms, max {r['recovery_max_s'] * 1e3:.0f} ms")
 
 
+def bench_services(calls: int = 200) -> None:
+    """The two services over DDS, the advisor in its own process: the wall time from
+    call_async to the response, varied requests (a warm-up call first: the probe advisor and
+    the patrol tables are built once per model)."""
+    import rclpy
+    from oei_advisor_msgs.srv import EvaluateCondition, PlanPatrol
+
+    node_proc = subprocess.Popen([str(BIN / "oei-advisor-node")], stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.DEVNULL)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node("bench_services", context=ctx)
+    ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    rng = np.random.default_rng(3)
+
+    def timed(client, req) -> float:
+        t0 = time.perf_counter()
+        future = client.call_async(req)
+        while not future.done():
+            ex.spin_once(timeout_sec=0.01)
+        return (time.perf_counter() - t0) * 1e3
+
+    try:
+        for srv, name, make, key in (
+                (EvaluateCondition, "/advisor/evaluate", lambda: EvaluateCondition.Request(
+                    pressure_altitude_m=float(rng.uniform(1000, 6000)), mach=0.0,
+                    gross_mass_kg=float(rng.uniform(50_000, 62_000)), fuel_mass_kg=8_000.0,
+                    engine_operative=[True, bool(rng.integers(2))], objective=1,
+                    headwind_mps=float(rng.uniform(-20, 20))), "evaluate"),
+                (PlanPatrol, "/advisor/plan_patrol", lambda: PlanPatrol.Request(
+                    gross_mass_kg=60_000.0, fuel_mass_kg=12_000.0, reserve_fuel_kg=1_441.0,
+                    cruise_pressure_altitude_m=7_620.0, station_pressure_altitude_m=3_048.0,
+                    distance_to_station_m=float(rng.uniform(1e5, 6e5)),
+                    distance_station_to_base_m=float(rng.uniform(1e5, 6e5)),
+                    headwind_to_station_mps=10.0, headwind_to_base_mps=-5.0), "plan_patrol")):
+            client = node.create_client(srv, name)
+            deadline = time.monotonic() + 30
+            while not client.service_is_ready() and time.monotonic() < deadline:
+                ex.spin_once(timeout_sec=0.1)
+            first = timed(client, make())
+            times = np.array([timed(client, make()) for _ in range(calls)])
+            report(f"{name} call, median / p90 ({calls} calls)",
+                   f"{np.median(times):.2f} / {np.percentile(times, 90):.2f} ms "
+                   f"(first call {first:.0f} ms)", **{f"{key}_p50_ms": np.median(times)})
+    finally:
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+        node_proc.send_signal(signal.SIGINT)
+        node_proc.wait(timeout=20)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seconds", type=float, default=60.0, help="latency run length")
@@ -431,7 +486,7 @@ def main() -> int:
                "latency_events": lambda: bench_latency(args.seconds, True, "events"),
                "bridge": bench_bridge, "recorder": bench_recorder, "replay": bench_replay,
                "player": bench_player, "player_timing": bench_player_timing,
-               "writer": bench_writer, "fuzz": bench_fuzz}
+               "writer": bench_writer, "fuzz": bench_fuzz, "services": bench_services}
     for name, fn in benches.items():
         if args.only is None or name in args.only:
             fn()

@@ -132,10 +132,14 @@ def panel(latest: dict, sim_t0: list[float], duration_s: float):
                  border_style="blue")
 
 
+FOXGLOVE_PORT = 8765
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="oei-demo", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
-        description="Fly the demo mission (JSBSim's 737, one engine shut down to loiter, the "
+        description="Fly the demo mission (the calibrated JSBSim 737-300, one engine shut down "
+                    "to loiter, the "
                     "advice flown) with the sim bridge, the advisor and the recorder as three "
                     "ROS 2 processes; show a live panel, print a summary and write a report.")
     p.add_argument("--out", default="out/demo",
@@ -145,6 +149,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenario", default=str(DEFAULT_SCENARIO), help="The scenario to fly.")
     p.add_argument("--no-panel", action="store_true",
                    help="Print progress lines instead of the live panel.")
+    p.add_argument("--foxglove", action="store_true",
+                   help="Also run oei-foxglove: watch the flight live in Foxglove at "
+                        f"ws://127.0.0.1:{FOXGLOVE_PORT} (layout: config/foxglove_layout.json).")
     return p
 
 
@@ -166,13 +173,18 @@ def main(argv: list[str] | None = None) -> int:
     scenario = load_scenario(args.scenario)
     console.print(f"[bold]oei-demo[/]: scenario '{scenario.name}', {scenario.end_s:.0f} s sim "
                   f"time at {args.rtf:g}x; bag -> {bag}")
+    extra = {"foxglove": ["oei-foxglove", "--ros-args", "-p", f"port:={FOXGLOVE_PORT}",
+                          "-p", "use_sim_time:=true"]} if args.foxglove else None
+    if extra:
+        console.print(f"Foxglove: open a Foxglove WebSocket connection to "
+                      f"ws://127.0.0.1:{FOXGLOVE_PORT}, then import config/foxglove_layout.json")
     monitor = Monitor()
     sim_t0: list[float] = []
     t_wall = time.monotonic()
     try:
         if args.no_panel or not console.is_terminal:
             codes = run_mission(args.scenario, bag, args.rtf, log_dir=out / "logs",
-                                while_running=lambda: monitor.spin(0.1))
+                                while_running=lambda: monitor.spin(0.1), extra=extra)
         else:
             with Live(panel({}, sim_t0, scenario.end_s), console=console,
                       refresh_per_second=4) as live:
@@ -180,7 +192,7 @@ def main(argv: list[str] | None = None) -> int:
                     monitor.spin(0.15)
                     live.update(panel(monitor.latest, sim_t0, scenario.end_s))
                 codes = run_mission(args.scenario, bag, args.rtf, log_dir=out / "logs",
-                                    while_running=tick)
+                                    while_running=tick, extra=extra)
     finally:
         monitor.close()
     if any(codes.values()):

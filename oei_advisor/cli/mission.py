@@ -63,8 +63,10 @@ def run_mission(scenario: str | Path, bag_dir: str | Path, rtf: float = 10.0,
                 advisor_params: list[str] | None = None, bridge_params: list[str] | None = None,
                 log_dir: str | Path | None = None,
                 while_running: Callable[[], None] | None = None,
-                timeout_s: float = 900.0) -> dict[str, int]:
-    """Run one mission to the end of its scenario; returns each process's exit code."""
+                timeout_s: float = 900.0,
+                extra: dict[str, list[str]] | None = None) -> dict[str, int]:
+    """Run one mission to the end of its scenario; returns each process's exit code.
+    ``extra``: more processes to run beside it ({name: command}, e.g. oei-foxglove)."""
     bag_dir = Path(bag_dir)
     logs = Path(log_dir) if log_dir else bag_dir.parent / f"{bag_dir.name}_logs"
     logs.mkdir(parents=True, exist_ok=True)
@@ -82,6 +84,8 @@ def run_mission(scenario: str | Path, bag_dir: str | Path, rtf: float = 10.0,
         bridge_cmd += ["-p", p]
     procs = MissionProcesses(_start(advisor_cmd, logs / "advisor.log"),
                              _start(recorder_cmd, logs / "recorder.log"))
+    others = {name: _start([_bin(cmd[0]), *cmd[1:]], logs / f"{name}.log")
+              for name, cmd in (extra or {}).items()}
     codes: dict[str, int] = {}
     try:
         time.sleep(DISCOVERY_WAIT_S)
@@ -99,6 +103,8 @@ def run_mission(scenario: str | Path, bag_dir: str | Path, rtf: float = 10.0,
                            ("advisor", procs.advisor)):
             if proc is not None:
                 codes[name] = _stop(proc)
+        for name, proc in others.items():
+            codes[name] = _stop(proc)
     return codes
 
 

@@ -1,0 +1,106 @@
+"""oei-foxglove: the input and advisory topics live in Foxglove, over its WebSocket protocol.
+
+A thin rclpy node built on the ``foxglove-sdk`` package: it subscribes to each topic raw (the
+CDR bytes as they came over DDS, no decode) and logs them on a Foxglove channel of the same
+name, ``ros2msg`` schema (the full definition, as a bag stores it) and ``cdr`` encoding, so
+Foxglove decodes them as it does a ROS 2 bag: the layout in ``config/foxglove_layout.json``
+works for a live flight and for a recorded bag alike. Bound to 127.0.0.1 by default (the
+host and port are parameters): nothing leaves the machine unless asked.
+
+Connect: Foxglove -> Open connection -> Foxglove WebSocket -> ws://127.0.0.1:8765, then
+Layout -> Import from file -> config/foxglove_layout.json.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+import foxglove
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import Vector3Stamped
+from oei_advisor_msgs.msg import (
+    AirData,
+    ControlSurfaces,
+    EngineState,
+    SpeedAdvisory,
+    TrimAdvisory,
+    TurnAdvisory,
+)
+from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from oei_advisor.bag.msgdefs import full_definition
+from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
+
+# (topic as Foxglove shows it, ROS type, latched)
+TOPICS: tuple[tuple[str, type, bool], ...] = (
+    ("air_data", AirData, False), ("engine_state", EngineState, False),
+    ("wind", Vector3Stamped, False), ("sim/control_surfaces", ControlSurfaces, False),
+    ("advisor/speed", SpeedAdvisory, True), ("advisor/trim", TrimAdvisory, True),
+    ("advisor/turn", TurnAdvisory, True), ("/diagnostics", DiagnosticArray, False))
+INPUT_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
+                       reliability=ReliabilityPolicy.BEST_EFFORT,
+                       durability=DurabilityPolicy.VOLATILE)
+LATCHED_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+PARAMETERS: dict[str, tuple[Any, str, dict]] = {
+    "host": ("127.0.0.1", "address the WebSocket server binds (127.0.0.1: this machine only)",
+             {"read_only": True}),
+    "port": (8765, "WebSocket port (0: any free port, logged)",
+             {"read_only": True, "integer_range": [IntegerRange(from_value=0,
+                                                                 to_value=65535, step=1)]}),
+}
+
+
+def type_name(cls: type) -> str:
+    """'pkg/msg/Name' of an rclpy message class."""
+    module = cls.__module__.split(".")[0]
+    return f"{module}/msg/{cls.__name__}"
+
+
+class FoxgloveNode(Node):
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("oei_foxglove", **kwargs)
+        for name, (default, text, extra) in PARAMETERS.items():
+            self.declare_parameter(name, default, ParameterDescriptor(description=text, **extra))
+        host = str(self.get_parameter("host").value)
+        port = int(self.get_parameter("port").value)
+        self.server = foxglove.start_server(name="oei_advisor", host=host, port=port)
+        self.channels: dict[str, foxglove.Channel] = {}
+        for topic, cls, latched in TOPICS:
+            resolved = self.resolve_topic_name(topic)
+            schema = foxglove.Schema(name=type_name(cls), encoding="ros2msg",
+                                     data=full_definition(type_name(cls)).encode())
+            channel = foxglove.Channel(resolved, schema=schema, message_encoding="cdr")
+            self.channels[resolved] = channel
+            self.create_subscription(cls, topic, self._forward(channel),
+                                     LATCHED_QOS if latched else INPUT_QOS, raw=True)
+        self.get_logger().info(f"Foxglove WebSocket on ws://{host}:{self.server.port} "
+                               f"({len(self.channels)} topics)")
+
+    def _forward(self, channel: foxglove.Channel):
+        def forward(data: bytes) -> None:
+            channel.log(data, log_time=self.get_clock().now().nanoseconds)
+        return forward
+
+    def destroy_node(self) -> None:
+        self.server.stop()
+        super().destroy_node()
+
+
+def main(argv: list[str] | None = None) -> int:
+    own, full = split_args(argv)
+    parser = node_parser("oei-foxglove", "Serve the advisor's input and advisory topics to "
+                         "Foxglove over its WebSocket protocol (ros2msg schemas, CDR).",
+                         PARAMETERS)
+    parser.parse_args(own)
+    return run_node("oei-foxglove", full, FoxgloveNode, rclpy.spin, (RuntimeError, OSError))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
