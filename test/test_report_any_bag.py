@@ -76,3 +76,36 @@ def test_report_refuses_what_is_not_a_bag(tmp_path: Path) -> None:
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2 and "oei-report" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_a_bag_with_an_older_message_definition_replays_and_reports(tmp_path: Path) -> None:
+    """A bag recorded before SpeedAdvisory gained its wind fields (issue 14): read with the
+    bag's own definitions, it replays (verdict, no traceback) and reports."""
+    old_text = "\n".join(line for line in
+                         full_definition("oei_advisor_msgs/msg/SpeedAdvisory").splitlines()
+                         if not line.startswith(("float64 headwind_mps",
+                                                 "builtin_interfaces/Time wind_stamp")))
+    bag_dir = tmp_path / "old_bag"
+    bag_dir.mkdir()
+    with AnyReader([SAMPLE]) as reader, open(bag_dir / "old_bag_0.mcap", "wb") as f:
+        w = Writer(f)
+        schemas = {}
+        for conn in reader.connections:
+            text = old_text if conn.msgtype.endswith("SpeedAdvisory") else \
+                full_definition(conn.msgtype)
+            schemas[conn.topic] = w.register_msgdef(conn.msgtype, text)
+        for conn, t_ns, raw in reader.messages():
+            d = _as_dict(reader.deserialize(raw, conn.msgtype))
+            d.pop("headwind_mps", None)
+            d.pop("wind_stamp", None)
+            w.write_message(conn.topic, schemas[conn.topic], d, t_ns)
+        w.finish()
+    proc = subprocess.run([str(VENV_BIN / "oei-bag"), "replay", "--check", str(bag_dir)],
+                          capture_output=True, text=True, timeout=300)
+    assert "Traceback" not in proc.stderr + proc.stdout
+    assert proc.stdout.startswith("replay PASS"), proc.stdout[:300]
+    out = tmp_path / "report"
+    proc = subprocess.run([str(VENV_BIN / "oei-report"), str(bag_dir), "-o", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "advised turn side | LEFT" in (out / "report.md").read_text()

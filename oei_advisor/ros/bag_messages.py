@@ -27,9 +27,27 @@ def _interface_name(header: str) -> str:
     return name if "/msg/" in name else name.replace("/", "/msg/", 1)
 
 
+def typestore_from(texts: dict[str, str]) -> Any:
+    """A type store holding these full definitions ({type name: ros2msg text})."""
+    store = get_typestore(Stores.ROS2_JAZZY)
+    types: dict = {}
+    for name, text in texts.items():
+        if not text:
+            continue
+        main, *dependencies = text.split(SEPARATOR)
+        types.update(get_types_from_msg(main, name))
+        for section in dependencies:
+            header, _, body = section.partition("\n")
+            dep = _interface_name(header)
+            types.setdefault(dep, get_types_from_msg(body, dep)[dep])
+    standard = set(store.fielddefs)
+    store.register({k: v for k, v in types.items() if k not in standard or
+                    k.startswith("oei_advisor_msgs/")})
+    return store
+
+
 def bag_typestore(bag_path: str | Path) -> Any:
     """A type store holding every message definition the bag's files carry."""
-    store = get_typestore(Stores.ROS2_JAZZY)
     texts: dict[str, str] = {}
     for file in bag_files(bag_path):
         with open(file, "rb") as f:
@@ -40,18 +58,7 @@ def bag_typestore(bag_path: str | Path) -> Any:
         if summary is not None:
             for schema in summary.schemas.values():
                 texts.setdefault(schema.name, schema.data.decode(errors="replace"))
-    types: dict = {}
-    for name, text in texts.items():
-        main, *dependencies = text.split(SEPARATOR)
-        types.update(get_types_from_msg(main, name))
-        for section in dependencies:
-            header, _, body = section.partition("\n")
-            types.setdefault(_interface_name(header), get_types_from_msg(
-                body, _interface_name(header))[_interface_name(header)])
-    standard = set(store.fielddefs)
-    store.register({k: v for k, v in types.items() if k not in standard or
-                    k.startswith("oei_advisor_msgs/")})
-    return store
+    return typestore_from(texts)
 
 
 def topic_series(bag_path: str | Path, topics: dict[str, type | str]) -> dict[str, list[Any]]:

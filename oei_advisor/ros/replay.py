@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 from oei_advisor_msgs.msg import (
     AdvisoryStatus,
@@ -19,16 +20,17 @@ from oei_advisor_msgs.msg import (
     TrimAdvisory,
     TurnAdvisory,
 )
-from rclpy.serialization import deserialize_message
 
 from oei_advisor.advisor.core import Advisor, AdvisorConfig
 from oei_advisor.bag.reader import Bag
 from oei_advisor.perf.cruise import Objective, Schedule
+from oei_advisor.ros.bag_messages import typestore_from
 from oei_advisor.ros.conversions import (
     advisories_to_msgs,
     air_data_from_msg,
     engine_state_from_msg,
     stamp_to_s,
+    wind_from_msg,
 )
 from oei_advisor.ros.fast_decode import decode
 
@@ -160,12 +162,19 @@ class _Recording:
     trims: dict[int, list[TrimAdvisory]]     # by stamp (µs): the k-th pairs with the k-th speed
     turns: dict[int, list[TurnAdvisory]]
     first_input_s: float
+    wind: _Feed = field(default_factory=_Feed)
 
 
-def _by_stamp(bag: Bag, topic: str, cls: type) -> dict[int, list]:
+def _store(bag: Bag) -> Any:
+    """The bag's own message definitions: a bag recorded before a message gained fields (issue
+    14's SpeedAdvisory) replays by field name instead of failing to deserialise."""
+    return typestore_from({c.type_name: c.schema_text for c in bag.channels.values()})
+
+
+def _by_stamp(bag: Bag, topic: str, store: Any) -> dict[int, list]:
     out: dict[int, list] = {}
     for m in bag.topic_messages(topic):
-        t = deserialize_message(m.data, cls)
+        t = store.deserialize_cdr(m.data, m.type_name)
         out.setdefault(round(stamp_to_s(t.header.stamp) * 1e6), []).append(t)
     return out
 
@@ -178,12 +187,17 @@ def _recording(bag: Bag, ns: str) -> _Recording:
     for m in bag.topic_messages(f"{ns}/engine_state"):
         e = engine_state_from_msg(decode(m.data, "oei_advisor_msgs/msg/EngineState"))
         eng.samples.append((m.log_time_ns, e.stamp_s, e))
-    speeds = [deserialize_message(m.data, SpeedAdvisory)
+    store = _store(bag)
+    wind = _Feed()
+    for m in bag.topic_messages(f"{ns}/wind"):
+        w = wind_from_msg(store.deserialize_cdr(m.data, m.type_name))
+        wind.samples.append((m.log_time_ns, w.stamp_s, w))
+    speeds = [store.deserialize_cdr(m.data, m.type_name)
               for m in bag.topic_messages(f"{ns}/advisor/speed")]
     speeds.sort(key=lambda r: stamp_to_s(r.computed_at))
     first = min((x[1] for x in air.samples + eng.samples), default=math.inf)
-    return _Recording(air, eng, speeds, _by_stamp(bag, f"{ns}/advisor/trim", TrimAdvisory),
-                      _by_stamp(bag, f"{ns}/advisor/turn", TurnAdvisory), first)
+    return _Recording(air, eng, speeds, _by_stamp(bag, f"{ns}/advisor/trim", store),
+                      _by_stamp(bag, f"{ns}/advisor/turn", store), first, wind)
 
 
 def _lacks_inputs(rec: SpeedAdvisory, first_input_s: float) -> bool:
@@ -256,6 +270,15 @@ def replay(bag: Bag, config: AdvisorConfig | None = None, variant: str = "correc
         now = stamp_to_s(rec.computed_at)
         _feed(advisor, recording.air, recording.eng, stamp_to_s(rec.air_data_stamp),
               stamp_to_s(rec.engine_state_stamp))
+        # the wind up to the sample the advisory names (or, naming none, arrived before it)
+        wind_used = stamp_to_s(rec.wind_stamp) if hasattr(rec, "wind_stamp") else 0.0
+        end = recording.wind.target(wind_used) if wind_used > 0 else next(
+            (i for i in range(recording.wind.next, len(recording.wind.samples))
+             if recording.wind.samples[i][0] > round(now * 1e9)), len(recording.wind.samples))
+        while recording.wind.next < end:
+            _, stamp, sample = recording.wind.samples[recording.wind.next]
+            recording.wind.next += 1
+            advisor.update_wind(sample, received_s=stamp)
         if _lacks_inputs(rec, recording.first_input_s):
             result.skipped += 1
             continue
