@@ -30,9 +30,10 @@ from oei_advisor_msgs.msg import (
 )
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from oei_advisor.bag.msgdefs import full_definition
+from oei_advisor.nodes.advisor_node import ADVISORY_QOS as LATCHED_QOS
+from oei_advisor.nodes.advisor_node import INPUT_QOS
 from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
 
 # (topic as Foxglove shows it, ROS type, latched)
@@ -41,12 +42,7 @@ TOPICS: tuple[tuple[str, type, bool], ...] = (
     ("wind", Vector3Stamped, False), ("sim/control_surfaces", ControlSurfaces, False),
     ("advisor/speed", SpeedAdvisory, True), ("advisor/trim", TrimAdvisory, True),
     ("advisor/turn", TurnAdvisory, True), ("/diagnostics", DiagnosticArray, False))
-INPUT_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
-                       reliability=ReliabilityPolicy.BEST_EFFORT,
-                       durability=DurabilityPolicy.VOLATILE)
-LATCHED_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# the advisor's own profiles: best effort matches any input publisher, latched advisories
 
 PARAMETERS: dict[str, tuple[Any, str, dict]] = {
     "host": ("127.0.0.1", "address the WebSocket server binds (127.0.0.1: this machine only)",

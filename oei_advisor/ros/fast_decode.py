@@ -13,35 +13,15 @@ from __future__ import annotations
 import functools
 from typing import Any
 
-from rosbags.typesys import Stores, get_types_from_msg, get_typestore
-
 from oei_advisor.bag.msgdefs import full_definition
+from oei_advisor.ros.bag_messages import typestore_from
 
-SEPARATOR = "\n" + "=" * 80 + "\n"
-OUR_PACKAGE = "oei_advisor_msgs/"
 INPUT_TYPES = ("oei_advisor_msgs/msg/AirData", "oei_advisor_msgs/msg/EngineState")
-
-
-def _interface_name(header: str) -> str:
-    """'MSG: pkg/Name' or 'MSG: pkg/msg/Name' -> 'pkg/msg/Name'."""
-    name = header.removeprefix("MSG:").strip()
-    return name if "/msg/" in name else name.replace("/", "/msg/", 1)
 
 
 @functools.lru_cache(maxsize=1)
 def _typestore() -> Any:
-    store = get_typestore(Stores.ROS2_JAZZY)
-    types: dict = {}
-    for name in INPUT_TYPES:
-        main, *dependencies = full_definition(name).split(SEPARATOR)
-        types.update(get_types_from_msg(main, name))
-        for section in dependencies:
-            header, _, body = section.partition("\n")
-            dep = _interface_name(header)
-            if dep.startswith(OUR_PACKAGE):      # the standard ones the store already has
-                types.update(get_types_from_msg(body, dep))
-    store.register(types)
-    return store
+    return typestore_from({name: full_definition(name) for name in INPUT_TYPES})
 
 
 def decode(data: bytes | memoryview, msgtype: str) -> Any:
