@@ -82,6 +82,9 @@ def test_evaluate_applies_the_same_validity_rules(node):
     assert "empty" in below_empty.speed.status.reason
     absurd = _evaluate(h, alt_ft=1e300)
     assert absurd.speed.status.validity == AdvisoryStatus.INVALID
+    gale = _evaluate(h, headwind=1e300)
+    assert gale.speed.status.validity == AdvisoryStatus.INVALID
+    assert "headwind" in gale.speed.status.reason
     bad_objective = _evaluate(h, objective=7)
     assert bad_objective.speed.status.validity == AdvisoryStatus.INVALID
     assert "not evaluated" in bad_objective.speed.status.reason

@@ -158,3 +158,43 @@ def test_patrol_says_no_clearly(model):
     assert not bad.feasible and "finite" in bad.reason
     light = plan_patrol(model, PatrolRequest(20_000.0, 5_000.0, 1_441.0, 7_620.0, H, 1e5, 1e5))
     assert not light.feasible and "empty" in light.reason
+
+
+def test_a_wind_stamped_in_the_future_is_ignored():
+    a = Advisor()
+    a.update_engine_state(engines(100.0, out="right", mass=60_000.0, fuel=10_000.0),
+                          received_s=100.0)
+    a.update_air_data(air(100.0, heading_rad=math.pi), received_s=100.0)
+    a.update_wind(WindInput(130.0, 0.0, 20.0), received_s=100.0)     # 30 s ahead of the clock
+    s = a.compute(100.0).speed
+    assert math.isnan(s.headwind_mps) and s.status.validity is Validity.DEGRADED
+    assert "wind ignored" in s.status.reason and "ahead" in s.status.reason
+
+
+@pytest.mark.parametrize("change,needle", [
+    ({"reserve_fuel_kg": 20_000.0}, "reserve must be within"),
+    ({"distance_to_station_m": -1.0}, "negative"),
+    ({"station_pressure_altitude_m": 1e300}, "outside the model's range"),
+    ({"gross_mass_kg": 1e300}, "outside empty"),
+    ({"headwind_to_station_mps": float("inf")}, "finite"),
+])
+def test_patrol_refuses_impossible_requests(model, change, needle):
+    base = dict(gross_mass_kg=60_000.0, fuel_mass_kg=12_000.0, reserve_fuel_kg=1_441.0,
+                cruise_pressure_altitude_m=7_620.0, station_pressure_altitude_m=H,
+                distance_to_station_m=1e5, distance_station_to_base_m=1e5)
+    plan = plan_patrol(model, PatrolRequest(**{**base, **change}))
+    assert not plan.feasible and needle in plan.reason
+
+
+def test_a_headwind_beyond_any_wind_is_refused_and_a_strong_one_costs_fuel(model):
+    beyond = plan_patrol(model, PatrolRequest(60_000.0, 12_000.0, 1_441.0, 7_620.0, H, 1e5,
+                                              1e5, headwind_to_base_mps=-400.0))
+    assert not beyond.feasible and "beyond 150 m/s" in beyond.reason
+    calm = plan_patrol(model, PatrolRequest(60_000.0, 12_000.0, 1_441.0, 0.0, H, 1e5, 1e5))
+    gale = plan_patrol(model, PatrolRequest(60_000.0, 12_000.0, 1_441.0, 0.0, H, 1e5, 1e5,
+                                            headwind_to_station_mps=145.0))
+    # at sea level, into 145 m/s, the ground speed is a fraction of the air speed: the
+    # transit costs several times the fuel, and the loiter shrinks by as much
+    assert gale.transit_fuel_kg > 3 * calm.transit_fuel_kg
+    assert gale.loiter_fuel_kg == pytest.approx(calm.loiter_fuel_kg - (
+        gale.transit_fuel_kg - calm.transit_fuel_kg), rel=1e-6)

@@ -26,6 +26,7 @@ from oei_advisor.advisor.engine_out import (
 )
 from oei_advisor.advisor.input_checks import (
     DEFAULT_FUTURE_TOLERANCE_S,
+    MAX_WIND_MPS,
     WIND_TIMEOUT_S,
     check_age,
     check_air_data,
@@ -202,6 +203,10 @@ class Advisor:
         ``air.mach`` 0 (or NaN): at the advised speed (computed, then evaluated there)."""
         probe = self._probe_advisor()
         probe.reset_inputs()
+        if not (math.isfinite(headwind) and abs(headwind) <= MAX_WIND_MPS):     # rule W2
+            now = max(air.stamp_s, eng.stamp_s)
+            return probe._invalid(now, now, f"what-if headwind {headwind:.4g} m/s is beyond "
+                                  f"±{MAX_WIND_MPS:.0f} m/s", (), (), None)
         pf = min(max(self.perf.factor, probe.perf.min_factor), probe.perf.max_factor)
         probe.config = self.config
         probe.reconfigure(objective=objective, perf_factor_mode="fixed", perf_factor_value=pf)

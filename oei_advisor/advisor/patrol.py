@@ -20,12 +20,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from oei_advisor.advisor.input_checks import MAX_WIND_MPS
 from oei_advisor.perf.cruise import Objective, optimum_of
 from oei_advisor.perf.envelope import drift_down_of, envelope_of
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.solution import FlightCondition, solve
 
 MASS_STEP_KG = 500.0            # the step of the integration (Eq. 32-35)
+MIN_GROUND_SPEED_MPS = 10.0     # slower over the ground is not a transit
 HEADWIND_BUCKET_MPS = 0.5
 CACHE = "patrol_legs"
 
@@ -110,7 +112,9 @@ def _leg(model: PerformanceModel, altitude_m: float, engine_out: EngineOut,
         sol = solve(model, FlightCondition(altitude_m, float(mass), engine_out, 0.0))
         opt = optimum_of(sol, objective, envelope_of(sol), headwind_mps=headwind
                          if objective is Objective.RANGE else 0.0)
-        if not opt.feasible or not drift_down_of(sol).holdable:
+        # flyable: an optimum, the altitude held, and progress over the ground
+        if not opt.feasible or not drift_down_of(sol).holdable or \
+                opt.tas_mps - headwind < MIN_GROUND_SPEED_MPS:
             continue
         flyable[i] = True
         flow[i] = opt.fuel_flow_kgps
@@ -142,8 +146,8 @@ def plan_patrol(model: PerformanceModel, r: PatrolRequest) -> PatrolPlan:
                r.distance_station_to_base_m, r.headwind_to_station_mps, r.headwind_to_base_mps)
     if not all(math.isfinite(x) for x in numbers):
         return PatrolPlan(False, "a request field is not a finite number")
-    if not m.operating_empty_kg <= r.gross_mass_kg - r.fuel_mass_kg and \
-            r.gross_mass_kg <= m.max_takeoff_kg:
+    if not (m.operating_empty_kg <= r.gross_mass_kg - r.fuel_mass_kg and
+            r.gross_mass_kg <= m.max_takeoff_kg):
         return PatrolPlan(False, f"gross mass {r.gross_mass_kg:.0f} kg with {r.fuel_mass_kg:.0f}"
                                  f" kg of fuel is outside empty ({m.operating_empty_kg:.0f}) + "
                                  f"fuel … MTOW ({m.max_takeoff_kg:.0f})")
@@ -153,6 +157,9 @@ def plan_patrol(model: PerformanceModel, r: PatrolRequest) -> PatrolPlan:
                                  f"fuel on board")
     if min(r.distance_to_station_m, r.distance_station_to_base_m) < 0:
         return PatrolPlan(False, "distances must not be negative")
+    for hw in (r.headwind_to_station_mps, r.headwind_to_base_mps):
+        if abs(hw) > MAX_WIND_MPS:
+            return PatrolPlan(False, f"headwind {hw:.4g} m/s is beyond {MAX_WIND_MPS:.0f} m/s")
     for h in (r.cruise_pressure_altitude_m, r.station_pressure_altitude_m):
         if not -300.0 <= h <= 12_500.0:
             return PatrolPlan(False, f"altitude {h:.0f} m is outside the model's range")
