@@ -73,7 +73,7 @@ def test_lifecycle_transitions_over_dds():
         assert h.spin_until(lambda: (f.feed(), bool(f.speed) and f.speed[-1].status.validity ==
                                      AdvisoryStatus.VALID)[1], 30.0)
         assert _transition(h, "oei_advisor", Transition.TRANSITION_DEACTIVATE)
-        h.spin_for(0.3)
+        h.spin_for(1.0)            # what was sent before the transition has arrived
         n = len(f.speed)
         f.run(1.5)
         assert len(f.speed) == n, "deactivated: silent again"
