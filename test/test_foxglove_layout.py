@@ -6,11 +6,12 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from oei_advisor.bag.msgdefs import SEPARATOR as DEFINITION_SEPARATOR
 from oei_advisor.bag.msgdefs import full_definition
 from oei_advisor.nodes.foxglove_node import TOPICS, type_name
 
 LAYOUT = Path(__file__).resolve().parents[1] / "config" / "foxglove_layout.json"
-SEPARATOR = "\n" + "=" * 80 + "\n"
+SEPARATOR = f"\n{DEFINITION_SEPARATOR}\n"
 
 
 def _fields(type_: str) -> dict[str, str]:

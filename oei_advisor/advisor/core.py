@@ -35,6 +35,7 @@ from oei_advisor.advisor.input_checks import (
     check_stamp,
     check_wind,
     headwind_mps,
+    quantised_headwind_mps,
 )
 from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput, WindInput
 from oei_advisor.advisor.perf_factor import FuelSample, PerfFactorEstimator
@@ -50,8 +51,6 @@ from oei_advisor.perf.turning import TurnSide
 
 T = TypeVar("T")
 DEFAULT_WHAT_IF_MACH = 0.45   # a what-if "at the advised speed" is first computed here
-HEADWIND_BUCKET_MPS = 0.5    # the analysis is kept per 0.5 m/s of headwind (best range moves
-                             # by ~0.05 % per m/s: well inside the replay tolerance)
 
 
 class Validity(enum.IntEnum):
@@ -180,6 +179,7 @@ class Advisor:
         self._wind = _InputSlot()
         # a what-if's headwind (the evaluate service), instead of the wind input
         self.headwind_override_mps: float | None = None
+        self._probe: Advisor | None = None           # the what-if advisor, made on first use
         self._assessment: EngineAssessment | None = None
         self._engine_memory: dict[int, EngineMemory] = {}
         self._solutions: OrderedDict[tuple, ConditionSolution] = OrderedDict()
@@ -225,7 +225,7 @@ class Advisor:
         return result
 
     def _probe_advisor(self) -> Advisor:
-        probe = self.__dict__.get("_probe")
+        probe = self._probe
         if probe is None:
             probe = Advisor(self.config, self.aircraft, self.variant, self.cache_size,
                             model=self.model)
@@ -518,7 +518,7 @@ class Advisor:
         present speed) and headwind bucket (0.5 m/s: best range over the ground)."""
         usable = self._usable_fuel(eng)
         sol = self._solution(air, eng, engine_out, usable)
-        headwind = round(headwind / HEADWIND_BUCKET_MPS) * HEADWIND_BUCKET_MPS
+        headwind = quantised_headwind_mps(headwind)
         key = (id(sol), round(air.mach / 0.005), self.config.schedule, headwind)
         hit = self._cache.get(key)
         if hit is not None and hit[0].solution is sol:

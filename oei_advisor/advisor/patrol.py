@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from oei_advisor.advisor.input_checks import MAX_WIND_MPS
+from oei_advisor.advisor.input_checks import MAX_WIND_MPS, quantised_headwind_mps
 from oei_advisor.perf.cruise import Objective, optimum_of
 from oei_advisor.perf.envelope import drift_down_of, envelope_of
 from oei_advisor.perf.model import EngineOut, PerformanceModel
@@ -28,7 +28,6 @@ from oei_advisor.perf.solution import FlightCondition, solve
 
 MASS_STEP_KG = 500.0            # the step of the integration (Eq. 32-35)
 MIN_GROUND_SPEED_MPS = 10.0     # slower over the ground is not a transit
-HEADWIND_BUCKET_MPS = 0.5
 CACHE = "patrol_legs"
 
 
@@ -68,14 +67,6 @@ class _Leg:
     time_s: np.ndarray            # ∫ 1/ṁ dm from mass_kg[0]
     flyable: np.ndarray           # the optimum exists and the altitude can be held
 
-    def lightest_flyable_kg(self) -> float:
-        ok = np.flatnonzero(self.flyable)
-        return float(self.mass_kg[ok[0]]) if ok.size else math.inf
-
-    def heaviest_flyable_kg(self) -> float:
-        ok = np.flatnonzero(self.flyable)
-        return float(self.mass_kg[ok[-1]]) if ok.size else -math.inf
-
     def distance_between(self, heavy_kg: float, light_kg: float) -> float:
         return float(np.interp(heavy_kg, self.mass_kg, self.distance_m)
                      - np.interp(light_kg, self.mass_kg, self.distance_m))
@@ -98,7 +89,7 @@ class _Leg:
 def _leg(model: PerformanceModel, altitude_m: float, engine_out: EngineOut,
          objective: Objective, headwind_mps: float) -> _Leg:
     """The regime tabulated on the mass grid (kept per model: the tables are pure functions)."""
-    headwind = round(headwind_mps / HEADWIND_BUCKET_MPS) * HEADWIND_BUCKET_MPS
+    headwind = quantised_headwind_mps(headwind_mps)
     key = (round(altitude_m, 1), engine_out, objective, headwind)
     cache = model.caches.setdefault(CACHE, {})
     if key in cache:

@@ -65,7 +65,7 @@ def settle_perf_factor(flight: SteadyFlight, model: PerformanceModel, altitude_m
     point = flight.point(altitude_m, mach, mass_kg, engine_index)
     if point is None:
         raise RuntimeError(f"the sim cannot hold M {mach:.3f} to settle the perf factor")
-    sim = flight._sim
+    sim = flight.sim
     assert sim is not None
     every = max(1, round(PERF_FACTOR_SAMPLE_S / sim.dt_s))
     ratios = []

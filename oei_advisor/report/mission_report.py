@@ -130,8 +130,7 @@ class MissionData:
 
 
 def analyse_mission(data: MissionData, bag_path: str | Path = "",
-                    endurance_window_s: tuple[float, float] | None = None,
-                    reserve_fraction: float | None = None) -> MissionSummary:
+                    endurance_window_s: tuple[float, float] | None = None) -> MissionSummary:
     """What the mission's bag says, in named steps. Times are on the scenario's clock when the
     bag holds its origin (``/sim/scenario_origin``), else from the first air_data sample."""
     if not data.air or not data.eng:
@@ -151,7 +150,6 @@ def analyse_mission(data: MissionData, bag_path: str | Path = "",
     roll = np.array([a.roll_rad for a in data.air])
     turning = np.abs(roll) > TURN_BANK_RAD
     first_turn = float(t_air[np.argmax(turning)]) if turning.any() else summary.duration_s
-    del reserve_fraction   # the burn comparison needs no reserve (kept for the callers)
     summary.windows = [_window_figures(w, data, clock, t_air) for w in
                        _windows(summary, first_turn, endurance_window_s)]
     summary.turns = _turns(data, clock, t_air, roll, turning)

@@ -16,9 +16,10 @@ from typing import Any
 from mcap.reader import make_reader
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-from oei_advisor.bag.reader import bag_files, stream_topics
+from oei_advisor.bag.msgdefs import SEPARATOR as DEFINITION_SEPARATOR
+from oei_advisor.bag.reader import bag_files, scan_file, stream_topics
 
-SEPARATOR = "\n" + "=" * 80 + "\n"
+SEPARATOR = f"\n{DEFINITION_SEPARATOR}\n"
 
 
 def _interface_name(header: str) -> str:
@@ -53,11 +54,11 @@ def bag_typestore(bag_path: str | Path) -> Any:
         with open(file, "rb") as f:
             try:
                 summary = make_reader(f).get_summary()
-            except Exception:   # a damaged file: its schemas are read by the scan below
+            except Exception:   # a damaged file: the damage-tolerant scan finds its schemas
                 summary = None
-        if summary is not None:
-            for schema in summary.schemas.values():
-                texts.setdefault(schema.name, schema.data.decode(errors="replace"))
+        schemas = summary.schemas if summary is not None else scan_file(file).schemas
+        for schema in schemas.values():
+            texts.setdefault(schema.name, schema.data.decode(errors="replace"))
     return typestore_from(texts)
 
 

@@ -30,6 +30,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.interpolate import RegularGridInterpolator
+from scipy.optimize import brentq
 
 from oei_advisor.perf.atmosphere import isa
 from oei_advisor.perf.model import PerformanceModel
@@ -253,18 +255,17 @@ def _engine_xml(model: PerformanceModel, idle_table: tuple, rating_scale: float 
     _table(prod, mach, "velocities/mach", base, tau,
            "systems/oei-sim/thrust-ratio-#", fmt="{:.5g}")
     # thrust: Table 28 x MCT ratio, with JSBSim's idle on the same grid (full = R)
-    alt_ft = np.asarray(p.cruise_thrust_altitude_ft, dtype=float) if hasattr(
-        p, "cruise_thrust_altitude_ft") else None
     sigma = np.asarray(p.cruise_thrust_sigma)
     table_mach = np.asarray(p.cruise_thrust_mach)
     ratio = np.asarray(p.cruise_thrust_ratio) * (mct * rating_scale)   # rows σ, cols Mach
-    if alt_ft is None:
-        alt_ft = np.array([_density_altitude_ft(s) for s in sigma])
+    alt_ft = np.array([_density_altitude_ft(s) for s in sigma])         # JSBSim's column axis
     order = np.argsort(alt_ft)
     alt_ft, ratio = alt_ft[order], ratio[order]
+    # JSBSim's own lookup: linear in each axis, held at the table's edges
     idle_mach, idle_alt, idle_val = idle_table
-    idle = np.array([[_bilinear(idle_mach, idle_alt, idle_val, m, h) for h in alt_ft]
-                     for m in table_mach])
+    mm, hh = np.meshgrid(np.clip(table_mach, idle_mach[0], idle_mach[-1]),
+                         np.clip(alt_ft, idle_alt[0], idle_alt[-1]), indexing="ij")
+    idle = RegularGridInterpolator((idle_mach, idle_alt), idle_val)((mm, hh))
     full = ratio.T                                           # rows Mach, cols altitude
     mil = (full - idle) / (1.0 - idle)
     for name, values, note in (
@@ -279,17 +280,7 @@ def _engine_xml(model: PerformanceModel, idle_table: tuple, rating_scale: float 
 
 
 def _density_altitude_ft(sigma: float) -> float:
-    from scipy.optimize import brentq
     return brentq(lambda h: float(isa(h).sigma) - sigma, -1000.0, 20000.0) / 0.3048
-
-
-def _bilinear(xs: np.ndarray, ys: np.ndarray, vals: np.ndarray, x: float, y: float) -> float:
-    i = int(np.clip(np.searchsorted(xs, x) - 1, 0, len(xs) - 2))
-    j = int(np.clip(np.searchsorted(ys, y) - 1, 0, len(ys) - 2))
-    tx = min(max((x - xs[i]) / (xs[i + 1] - xs[i]), 0.0), 1.0)
-    ty = min(max((y - ys[j]) / (ys[j + 1] - ys[j]), 0.0), 1.0)
-    return float((1 - tx) * (1 - ty) * vals[i, j] + tx * (1 - ty) * vals[i + 1, j]
-                 + (1 - tx) * ty * vals[i, j + 1] + tx * ty * vals[i + 1, j + 1])
 
 
 def _read_table(fn: ET.Element) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

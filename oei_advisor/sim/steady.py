@@ -59,6 +59,11 @@ class SteadyFlight:
         self.settle_s = settle_s
         self._sim: Jsbsim737 | None = None
 
+    @property
+    def sim(self) -> Jsbsim737 | None:
+        """The aircraft as the last point left it (None before the first point)."""
+        return self._sim
+
     def point(self, altitude_m: float, mach: float, gross_mass_kg: float,
               engine_out: int | None = None) -> SteadyPoint | None:
         """The steady point, or None where JSBSim cannot trim it (the thrust or the controls
