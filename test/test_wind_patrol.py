@@ -198,3 +198,11 @@ def test_a_headwind_beyond_any_wind_is_refused_and_a_strong_one_costs_fuel(model
     assert gale.transit_fuel_kg > 3 * calm.transit_fuel_kg
     assert gale.loiter_fuel_kg == pytest.approx(calm.loiter_fuel_kg - (
         gale.transit_fuel_kg - calm.transit_fuel_kg), rel=1e-6)
+
+
+def test_a_repeated_wind_sample_is_not_used_twice():
+    a = _advisor_with(WindInput(99.0, 0.0, 20.0))
+    a.update_wind(WindInput(99.0, 0.0, -20.0))          # the same stamp again, other values
+    s = a.compute(100.0).speed
+    assert math.isnan(s.headwind_mps) and s.status.validity is Validity.DEGRADED
+    assert "wind ignored" in s.status.reason
