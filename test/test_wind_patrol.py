@@ -200,9 +200,13 @@ def test_a_headwind_beyond_any_wind_is_refused_and_a_strong_one_costs_fuel(model
         gale.transit_fuel_kg - calm.transit_fuel_kg), rel=1e-6)
 
 
-def test_a_repeated_wind_sample_is_not_used_twice():
+def test_a_wind_stamped_backwards_is_ignored():
+    """Rule S3 as for every input: a stamp before the last good one is a reset or a bad
+    publisher (an equal stamp is a repeat, taken as the latest, as for air_data)."""
     a = _advisor_with(WindInput(99.0, 0.0, 20.0))
-    a.update_wind(WindInput(99.0, 0.0, -20.0))          # the same stamp again, other values
+    a.update_wind(WindInput(95.0, 0.0, -20.0))
     s = a.compute(100.0).speed
     assert math.isnan(s.headwind_mps) and s.status.validity is Validity.DEGRADED
-    assert "wind ignored" in s.status.reason
+    assert "wind ignored" in s.status.reason and "backwards" in s.status.reason
+    a.update_wind(WindInput(99.5, 0.0, 20.0))           # a good sample again: used
+    assert a.compute(100.0).speed.headwind_mps == pytest.approx(20.0)
