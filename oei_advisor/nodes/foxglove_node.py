@@ -80,8 +80,14 @@ class FoxgloveNode(Node):
                                f"({len(self.channels)} topics)")
 
     def _forward(self, channel: foxglove.Channel):
+        first = [True]
+
         def forward(data: bytes) -> None:
             channel.log(data, log_time=self.get_clock().now().nanoseconds)
+            if first[0]:          # once per topic: says that data flows, for whoever connects
+                first[0] = False
+                clients = "a client" if channel.has_sinks() else "no client yet"
+                self.get_logger().info(f"first message on {channel.topic()} ({clients})")
         return forward
 
     def destroy_node(self) -> None:
