@@ -55,7 +55,7 @@ demo: setup
 	$(VENV)/bin/oei-demo $(DEMO_ARGS)
 
 lint: setup
-	$(VENV)/bin/ruff check oei_advisor test tools
+	$(VENV)/bin/ruff check oei_advisor test tools launch
 
 bags: setup
 	$(PY) tools/make_bags.py
