@@ -1,13 +1,20 @@
 """Issue 14: oei-foxglove serves the topics over the Foxglove WebSocket protocol: a client
 connects, subscribes, and decodes a live advisory (ros2msg schema, CDR payload).
 
-Staged, so that a failure says where the chain broke: the advisor's advisory over DDS (seen by
-the test's own node), the Foxglove node's subscription matched to the advisor's publisher, the
-channel advertised over the WebSocket, then the advisory forwarded to the client."""
+The client connects the moment the port opens, as Foxglove does when it reconnects to a node
+that restarts. CI once saw the race this exposes: the server was up before its channels, so a
+client was offered a channel in one advertisement and told "Unknown channel ID" when it
+subscribed to it at once. The node now makes every channel before it starts the server.
+
+Then staged, so that a failure says where the chain broke: the advisor's advisory over DDS
+(seen by the test's own node), the Foxglove node's subscription in the ROS graph, then the
+advisory forwarded to the client. A failure prints the stage, the server's text ops and both
+processes' output."""
 
 from __future__ import annotations
 
 import json
+import random
 import re
 import socket
 import struct
@@ -20,27 +27,40 @@ from rclpy.serialization import deserialize_message
 from ros_harness import LATCHED, SENSOR, Harness, start_process, stop_process
 from websockets.sync.client import connect
 
+from oei_advisor.nodes.foxglove_node import TOPICS
 from oei_advisor.ros.conversions import air_data_to_msg, engine_state_to_msg
 
 pytestmark = pytest.mark.dds
 
 STAGE_TIMEOUT_S = 60.0
+SUBPROTOCOL = "foxglove.sdk.v1"
 
 
 def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _listening(port: int, timeout_s: float) -> bool:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
+    """A free port below Linux's ephemeral range (32768 up): a client that dials a port in
+    that range before anything listens can be given the same port as its source and connect
+    to itself, which then keeps the server from binding it (seen here with a 1 ms retry)."""
+    rng = random.Random()
+    for _ in range(200):
+        port = rng.randrange(20000, 32000)
         with socket.socket() as s:
-            if s.connect_ex(("127.0.0.1", port)) == 0:
-                return True
-        time.sleep(0.1)
-    return False
+            try:
+                s.bind(("127.0.0.1", port))
+            except OSError:
+                continue
+            return port
+    raise RuntimeError("no free port in 20000..32000")
+
+
+def _connect_as_soon_as_listening(port: int, timeout_s: float):
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            return connect(f"ws://127.0.0.1:{port}", subprotocols=[SUBPROTOCOL], open_timeout=10)
+        except OSError:
+            if time.monotonic() > deadline:
+                raise
+            time.sleep(0.002)
 
 
 def _foxglove_subscribed(h: Harness) -> bool:
@@ -52,41 +72,17 @@ def _foxglove_subscribed(h: Harness) -> bool:
 def test_a_websocket_client_decodes_a_live_advisory():
     port = _free_port()
     fox = start_process("oei-foxglove", "-p", f"port:={port}")
-    advisor = start_process("oei-advisor-node", "-p", "advisory_rate_hz:=5.0")
-    h = Harness("foxglove_test")
-    pub_air = h.node.create_publisher(AirData, "air_data", SENSOR)
-    pub_eng = h.node.create_publisher(EngineState, "engine_state", SENSOR)
-    seen: list[SpeedAdvisory] = []
-    h.node.create_subscription(SpeedAdvisory, "advisor/speed", seen.append, LATCHED)
+    advisor = h = None
     ops: list[str] = []               # every text op the server sent, for a failure's message
-
-    def feed() -> None:
-        t = h.node.get_clock().now().nanoseconds * 1e-9
-        pub_air.publish(air_data_to_msg(air(t)))
-        pub_eng.publish(engine_state_to_msg(engines(t)))
-
-    def fed_until(predicate, timeout_s: float = STAGE_TIMEOUT_S) -> bool:
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            feed()
-            if h.spin_until(predicate, 0.1):
-                return True
-        return False
-
-    outcome = "the test ended early"
+    seen: list[SpeedAdvisory] = []
+    outcome = "stage 1: no WebSocket connection"
     try:
-        outcome = "stage 1: the advisor published no VALID advisory over DDS"
-        assert fed_until(lambda: any(s.status.validity == AdvisoryStatus.VALID for s in seen))
-        outcome = "stage 2: the Foxglove node's subscription to /advisor/speed never appeared"
-        assert fed_until(lambda: _foxglove_subscribed(h))
-        outcome = "stage 3: oei-foxglove did not open its port"
-        assert _listening(port, STAGE_TIMEOUT_S)
-        outcome = "stage 4: the server did not advertise /advisor/speed"
-        with connect(f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"],
-                     open_timeout=10) as ws:
+        with _connect_as_soon_as_listening(port, STAGE_TIMEOUT_S) as ws:
+            outcome = "stage 2: the first advertisement does not offer every topic"
             channels: dict[str, dict] = {}
+            first_advertised: set[str] | None = None
             deadline = time.monotonic() + STAGE_TIMEOUT_S
-            while "/advisor/speed" not in channels and time.monotonic() < deadline:
+            while first_advertised is None and time.monotonic() < deadline:
                 try:
                     msg = ws.recv(timeout=1.0)
                 except TimeoutError:
@@ -96,13 +92,41 @@ def test_a_websocket_client_decodes_a_live_advisory():
                     op = json.loads(msg)
                     if op.get("op") == "advertise":
                         channels.update({c["topic"]: c for c in op["channels"]})
+                        first_advertised = set(channels)
+            assert first_advertised == {"/" + t.lstrip("/") for t, _, _ in TOPICS}
             speed = channels["/advisor/speed"]
             assert speed["encoding"] == "cdr" and speed["schemaEncoding"] == "ros2msg"
             assert speed["schemaName"] == "oei_advisor_msgs/msg/SpeedAdvisory"
             assert re.search(r"float64 best_range_mach", speed["schema"])
-            outcome = "stage 5: no advisory was forwarded to the WebSocket client"
+            # subscribed at once, as a client does: the server must know the channel it offered
             ws.send(json.dumps({"op": "subscribe",
                                 "subscriptions": [{"id": 7, "channelId": speed["id"]}]}))
+
+            advisor = start_process("oei-advisor-node", "-p", "advisory_rate_hz:=5.0")
+            h = Harness("foxglove_test")
+            pub_air = h.node.create_publisher(AirData, "air_data", SENSOR)
+            pub_eng = h.node.create_publisher(EngineState, "engine_state", SENSOR)
+            h.node.create_subscription(SpeedAdvisory, "advisor/speed", seen.append, LATCHED)
+
+            def feed() -> None:
+                t = h.node.get_clock().now().nanoseconds * 1e-9
+                pub_air.publish(air_data_to_msg(air(t)))
+                pub_eng.publish(engine_state_to_msg(engines(t)))
+
+            def fed_until(predicate) -> bool:
+                deadline = time.monotonic() + STAGE_TIMEOUT_S
+                while time.monotonic() < deadline:
+                    feed()
+                    if h.spin_until(predicate, 0.1):
+                        return True
+                return False
+
+            outcome = "stage 3: the advisor published no VALID advisory over DDS"
+            assert fed_until(lambda: any(s.status.validity == AdvisoryStatus.VALID
+                                         for s in seen))
+            outcome = "stage 4: the Foxglove node's subscription to /advisor/speed never appeared"
+            assert fed_until(lambda: _foxglove_subscribed(h))
+            outcome = "stage 5: no VALID advisory was forwarded to the WebSocket client"
             got = None
             frames = 0
             deadline = time.monotonic() + STAGE_TIMEOUT_S
@@ -125,6 +149,7 @@ def test_a_websocket_client_decodes_a_live_advisory():
             assert got is not None and got.status.validity == AdvisoryStatus.VALID, \
                 f"{frames} message frames, last {got and got.status.reason!r}"
             assert got.operative_engine_count == 1 and 0.3 < got.best_range_mach < 0.6
+            assert not [o for o in ops if '"op":"status"' in o], ops
         outcome = "stage 6: the server answers on an address other than loopback"
         with socket.socket() as s:
             s.settimeout(1.0)
@@ -133,12 +158,14 @@ def test_a_websocket_client_decodes_a_live_advisory():
                 assert s.connect_ex((other, port)) != 0
         outcome = ""
     finally:
-        h.close()
-        rc_advisor, rc_fox = stop_process(advisor), stop_process(fox)
+        if h is not None:
+            h.close()
+        procs = [("oei-foxglove", fox)] + ([("oei-advisor-node", advisor)] if advisor else [])
+        codes = [stop_process(proc) for _, proc in procs]
         if outcome:
             print(f"FAILED AT {outcome}; {len(seen)} advisories seen by the test's node; "
-                  f"server ops: {ops[-10:]}")
-            for name, proc in (("oei-advisor-node", advisor), ("oei-foxglove", fox)):
+                  f"server ops: {ops[-12:]}")
+            for (name, proc), code in zip(procs, codes, strict=True):
                 out = proc.stdout.read() if proc.stdout else ""
-                print(f"--- {name} (exit {proc.returncode}):\n{out[-4000:]}")
-        assert rc_advisor == 0 and rc_fox == 0
+                print(f"--- {name} (exit {code}):\n{out[-4000:]}")
+        assert codes == [0] * len(codes)

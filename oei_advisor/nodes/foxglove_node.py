@@ -66,15 +66,19 @@ class FoxgloveNode(Node):
             self.declare_parameter(name, default, ParameterDescriptor(description=text, **extra))
         host = str(self.get_parameter("host").value)
         port = int(self.get_parameter("port").value)
-        self.server = foxglove.start_server(name="oei_advisor", host=host, port=port)
+        # every channel exists before the server does: a client that connects at once is
+        # offered all of them in its first advertisement, none races the start-up
         self.channels: dict[str, foxglove.Channel] = {}
-        for topic, cls, latched in TOPICS:
+        for topic, cls, _latched in TOPICS:
             resolved = self.resolve_topic_name(topic)
             schema = foxglove.Schema(name=type_name(cls), encoding="ros2msg",
                                      data=full_definition(type_name(cls)).encode())
-            channel = foxglove.Channel(resolved, schema=schema, message_encoding="cdr")
-            self.channels[resolved] = channel
-            self.create_subscription(cls, topic, self._forward(channel),
+            self.channels[resolved] = foxglove.Channel(resolved, schema=schema,
+                                                       message_encoding="cdr")
+        self.server = foxglove.start_server(name="oei_advisor", host=host, port=port)
+        for topic, cls, latched in TOPICS:
+            self.create_subscription(cls, topic,
+                                     self._forward(self.channels[self.resolve_topic_name(topic)]),
                                      LATCHED_QOS if latched else INPUT_QOS, raw=True)
         self.get_logger().info(f"Foxglove WebSocket on ws://{host}:{self.server.port} "
                                f"({len(self.channels)} topics)")
