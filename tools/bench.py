@@ -1,6 +1,6 @@
 """Benchmarks (make bench): measured here, printed, never asserted on.
 
-    python tools/bench.py [--seconds 60] [--only NAME ...]
+    python tools/bench.py [--seconds 60] [--only NAME ...] [--out DIR]
 
   compute     one full advisory computation, AEO and OEI (uncached, a new condition each
               time), and the advisor core's per-input cost (update + compute, a sensor-noisy
@@ -20,7 +20,8 @@
   services    advisor/evaluate and advisor/plan_patrol over DDS: call -> response (median,
               p90; varied conditions, after one warm-up call each)
 
-Every figure is printed and also written, with its key, to out/bench/bench.json (the keys of
+Every figure is printed and also written, with its key, to out/bench/bench.json (or
+DIR/bench.json with --out; the keys of
 issue 11: compute_aeo_ms, compute_oei_ms, core_per_input_ms, latency_p50_ms, latency_p99_ms,
 hop_p50_ms, hop_p99_ms, replay_x, sweep_s, bridge_x, recorder_msgps, rclpy_ceiling_msgps;
 issue 14: evaluate_p50_ms, plan_patrol_p50_ms).
@@ -49,7 +50,7 @@ os.environ.setdefault("FASTDDS_DEFAULT_PROFILES_FILE", _PROFILE)
 os.environ.setdefault("ROS_DOMAIN_ID", str(101 + os.getpid() % 50))
 RESULTS: list[tuple[str, str]] = []
 FIGURES: dict[str, float] = {}
-OUT = ROOT / "out" / "bench"
+OUT_DEFAULT = ROOT / "out" / "bench"
 
 
 def report(name: str, value: str, **figures: float) -> None:
@@ -59,14 +60,14 @@ def report(name: str, value: str, **figures: float) -> None:
     print(f"{name:58} {value}", flush=True)
 
 
-def write_json() -> Path:
+def write_json(out: Path = OUT_DEFAULT) -> Path:
     import json
     import platform
 
-    OUT.mkdir(parents=True, exist_ok=True)
+    out.mkdir(parents=True, exist_ok=True)
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True, cwd=ROOT).stdout.strip()
-    path = OUT / "bench.json"
+    path = out / "bench.json"
     old = json.loads(path.read_text()) if path.exists() else {}
     figures = {**old.get("figures", {}), **FIGURES}      # a partial run (--only) keeps the rest
     path.write_text(json.dumps({
@@ -338,6 +339,7 @@ def bench_player_timing() -> None:
     a figure, not a test (a 1 ms p99 bound flaked on loaded machines)."""
     import rclpy
     from oei_advisor_msgs.msg import AirData
+    from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rclpy.serialization import serialize_message
 
@@ -360,12 +362,17 @@ def bench_player_timing() -> None:
         AirData, "bench_timing/air",
         lambda m, info: got.__setitem__(int(m.pressure_altitude_m), info["source_timestamp"]),
         QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    # the node's own context's executor: rclpy.spin_once's global one belongs to the default
+    # context, which an earlier bench of this run may have shut down (it then fails to build)
+    executor = SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
     p = subprocess.Popen([str(BIN / "oei-play"), str(bag), "--delay", "2.0"],
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     while p.poll() is None:
-        rclpy.spin_once(node, timeout_sec=0.05)
+        executor.spin_once(timeout_sec=0.05)
     for _ in range(20):
-        rclpy.spin_once(node, timeout_sec=0.05)
+        executor.spin_once(timeout_sec=0.05)
+    executor.shutdown()
     node.destroy_node()
     rclpy.shutdown(context=ctx)
     err = np.array([abs(got[i + 1] - got[i] - 20_000_000) * 1e-6 for i in sorted(got)
@@ -479,6 +486,8 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seconds", type=float, default=60.0, help="latency run length")
     ap.add_argument("--only", nargs="*", default=None)
+    ap.add_argument("--out", type=Path, default=OUT_DEFAULT,
+                    help="folder for bench.json (default out/bench)")
     args = ap.parse_args()
     benches = {"compute": bench_compute, "sweep": bench_sweep,
                "latency": lambda: bench_latency(args.seconds),
@@ -490,7 +499,8 @@ def main() -> int:
     for name, fn in benches.items():
         if args.only is None or name in args.only:
             fn()
-    print(f"figures written to {write_json().relative_to(ROOT)}")
+    path = write_json(args.out)
+    print(f"figures written to {path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}")
     return 0
 
 

@@ -188,7 +188,16 @@ class Fuzzer:
         self.mutations: dict[int, list[int]] = {}
 
     def now(self) -> float:
-        t = max(time.time(), self.last_stamp + 0.002)
+        """The wall clock, at least 2 ms after the previous stamp. It waits for the clock
+        rather than run ahead of it: rounds answered in under 2 ms pushed the stamps ahead of
+        the node's clock by 1.5 ms a round, until rule S2 (future stamp) refused every round
+        and no burst recovered (a 900 s `make bench` fuzz: 1.4 million rounds, 1,910 malformed
+        inputs)."""
+        t = self.last_stamp + 0.002
+        wait = t - time.time()
+        if wait > 0:
+            time.sleep(wait)
+        t = max(time.time(), t)
         self.last_stamp = t
         return t
 
