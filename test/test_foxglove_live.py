@@ -25,6 +25,7 @@ from advisor_inputs import air, engines
 from oei_advisor_msgs.msg import AdvisoryStatus, AirData, EngineState, SpeedAdvisory
 from rclpy.serialization import deserialize_message
 from ros_harness import LATCHED, SENSOR, Harness, start_process, stop_process
+from websockets.exceptions import InvalidHandshake
 from websockets.sync.client import connect
 
 from oei_advisor.nodes.foxglove_node import TOPICS
@@ -57,7 +58,7 @@ def _connect_as_soon_as_listening(port: int, timeout_s: float):
     while True:
         try:
             return connect(f"ws://127.0.0.1:{port}", subprotocols=[SUBPROTOCOL], open_timeout=10)
-        except OSError:
+        except (OSError, InvalidHandshake):     # not listening yet, or closed mid-handshake
             if time.monotonic() > deadline:
                 raise
             time.sleep(0.002)
