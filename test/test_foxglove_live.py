@@ -64,6 +64,19 @@ def _connect_as_soon_as_listening(port: int, timeout_s: float):
             time.sleep(0.002)
 
 
+def _receive(ws, timeout_s: float, ops: list[str]) -> bytes | dict | None:
+    """The next frame: a binary one as bytes, a text op parsed (and kept in ``ops``, for a
+    failure's message); None when nothing came within ``timeout_s``."""
+    try:
+        msg = ws.recv(timeout=timeout_s)
+    except TimeoutError:
+        return None
+    if isinstance(msg, str):
+        ops.append(msg[:200])
+        return json.loads(msg)
+    return msg
+
+
 def _foxglove_subscribed(h: Harness) -> bool:
     """The Foxglove node's subscription to the advisory is known to the graph."""
     return any(info.node_name == "oei_foxglove"
@@ -84,16 +97,10 @@ def test_a_websocket_client_decodes_a_live_advisory():
             first_advertised: set[str] | None = None
             deadline = time.monotonic() + STAGE_TIMEOUT_S
             while first_advertised is None and time.monotonic() < deadline:
-                try:
-                    msg = ws.recv(timeout=1.0)
-                except TimeoutError:
-                    continue
-                if isinstance(msg, str):
-                    ops.append(msg[:200])
-                    op = json.loads(msg)
-                    if op.get("op") == "advertise":
-                        channels.update({c["topic"]: c for c in op["channels"]})
-                        first_advertised = set(channels)
+                op = _receive(ws, 1.0, ops)
+                if isinstance(op, dict) and op.get("op") == "advertise":
+                    channels.update({c["topic"]: c for c in op["channels"]})
+                    first_advertised = set(channels)
             assert first_advertised == {"/" + t.lstrip("/") for t, _, _ in TOPICS}
             speed = channels["/advisor/speed"]
             assert speed["encoding"] == "cdr" and speed["schemaEncoding"] == "ros2msg"
@@ -134,13 +141,8 @@ def test_a_websocket_client_decodes_a_live_advisory():
             while time.monotonic() < deadline:
                 feed()
                 h.spin_for(0.05)
-                try:
-                    msg = ws.recv(timeout=0.2)
-                except TimeoutError:
-                    continue
-                if isinstance(msg, str):
-                    ops.append(msg[:200])
-                elif msg[0] == 0x01:
+                msg = _receive(ws, 0.2, ops)
+                if isinstance(msg, bytes) and msg[0] == 0x01:
                     frames += 1
                     sub_id, _t = struct.unpack_from("<IQ", msg, 1)
                     assert sub_id == 7

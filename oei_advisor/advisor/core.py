@@ -174,24 +174,17 @@ class Advisor:
         self.aircraft = self.aircraft or load_aircraft()
         if self.model is None:
             self.model = PerformanceModel(self.aircraft, self.variant)
-        self._air = _InputSlot()
-        self._engines = _InputSlot()
-        self._wind = _InputSlot()
+        self.reset_inputs()
         # a what-if's headwind (the evaluate service), instead of the wind input
         self.headwind_override_mps: float | None = None
         self._probe: Advisor | None = None           # the what-if advisor, made on first use
-        self._assessment: EngineAssessment | None = None
-        self._engine_memory: dict[int, EngineMemory] = {}
         self._solutions: OrderedDict[tuple, ConditionSolution] = OrderedDict()
         self._perf_solutions: OrderedDict[tuple, ConditionSolution] = OrderedDict()
-        self._checked: dict[int, tuple[object, list[str]]] = {}
-        self._diagnostics_memo: tuple[tuple, tuple[DiagnosticEntry, ...]] | None = None
         self._cache: OrderedDict[tuple, tuple[PointAnalysis, PointAnalysis | None]] = \
             OrderedDict()
         self.perf = PerfFactorEstimator(self.config.perf_factor_mode,
                                         self.config.perf_factor_value,
                                         self.config.perf_factor_tau_s)
-        self.last_engine_out: EngineOut | None = None
 
     # -- what if ----------------------------------------------------------------------------
     def evaluate(self, air: AirDataInput, eng: EngineStateInput, objective: Objective,
@@ -233,13 +226,14 @@ class Advisor:
         return probe
 
     def reset_inputs(self) -> None:
-        """Forget every input and what was learnt from them (not the solved caches)."""
+        """Forget every input and what was learnt from them (not the solved caches, not the
+        perf factor): the state a new advisor starts in."""
         self._air, self._engines, self._wind = _InputSlot(), _InputSlot(), _InputSlot()
-        self._assessment = None
-        self._engine_memory = {}
-        self._checked = {}
-        self._diagnostics_memo = None
-        self.last_engine_out = None
+        self._assessment: EngineAssessment | None = None
+        self._engine_memory: dict[int, EngineMemory] = {}
+        self._checked: dict[int, tuple[object, list[str]]] = {}
+        self._diagnostics_memo: tuple[tuple, tuple[DiagnosticEntry, ...]] | None = None
+        self.last_engine_out: EngineOut | None = None
 
     # -- configuration ---------------------------------------------------------------------
     def reconfigure(self, **changes: object) -> None:
