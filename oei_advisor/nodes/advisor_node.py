@@ -138,6 +138,8 @@ class AdvisorRuntime:
         self.frame_id = self.get_parameter("frame_id").value
         self.publish_on_input = bool(self.get_parameter("publish_on_input").value)
         publisher = self.create_lifecycle_publisher if lifecycle else self.create_publisher
+        self._destroy_publisher = self.destroy_lifecycle_publisher if lifecycle else \
+            self.destroy_publisher
         self.pub_speed = publisher(SpeedAdvisory, "advisor/speed", ADVISORY_QOS)
         self.pub_trim = publisher(TrimAdvisory, "advisor/trim", ADVISORY_QOS)
         self.pub_turn = publisher(TurnAdvisory, "advisor/turn", ADVISORY_QOS)
@@ -185,11 +187,7 @@ class AdvisorRuntime:
         for sub in self._subscriptions_held:
             self.destroy_subscription(sub)
         for pub in self._publishers_held:
-            if hasattr(self, "destroy_lifecycle_publisher") and \
-                    type(pub).__name__ == "LifecyclePublisher":
-                self.destroy_lifecycle_publisher(pub)
-            else:
-                self.destroy_publisher(pub)
+            self._destroy_publisher(pub)      # the kind _bring_up made them with
         del self.advisor
 
     # -- parameters ------------------------------------------------------------------------
