@@ -144,3 +144,31 @@ def test_point_marks_a_stalled_trim(capsys: pytest.CaptureFixture[str]) -> None:
     data = json.loads(capsys.readouterr().out)
     assert any("lift_coefficient" in w for w in data["warnings"])
     assert any("below the clean stall speed" in w for w in data["warnings"])
+
+
+def test_the_scalar_stall_speed_is_the_array_one_bit_for_bit() -> None:
+    """Eq. 14 has a math path for plain floats (the per-input checks) beside the numpy one:
+    the same float for every input, including 0, -0, NaN, ±inf, 1e300 and denormals (a
+    zero density is an infinite stall speed in both, which rule A3 then reports)."""
+    import math
+    import warnings
+
+    import numpy as np
+
+    from oei_advisor.perf.model import PerformanceModel
+
+    model = PerformanceModel()
+    odd = (0.0, -0.0, 1.0, -1.0, math.nan, math.inf, -math.inf, 1e300, 5e-324, 0.9, 60000.0,
+           0.123456789)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for rho in odd:
+            for mass in odd:
+                for n in (1.0, 2, -1.0, 0.0, math.nan, 1.0641777724759123):
+                    fast = model.stall_tas_mps(rho, mass, n)
+                    slow = float(model.stall_tas_mps(np.float64(rho), np.float64(mass),
+                                                     np.float64(n)))
+                    assert type(fast) is float
+                    assert fast == slow or (math.isnan(fast) and math.isnan(slow)), \
+                        (rho, mass, n, fast, slow)
+    assert model.stall_tas_mps(0.0, 60000.0) == math.inf

@@ -48,9 +48,7 @@ from oei_advisor.perf.cruise import Objective, Schedule
 from oei_advisor.ros.conversions import (
     advisory_speed_msg,
     advisory_trim_turn_msgs,
-    air_data_from_msg,
     diagnostics_to_msg,
-    engine_state_from_msg,
     fill_patrol_response,
     invalid_msgs,
     patrol_request,
@@ -58,6 +56,7 @@ from oei_advisor.ros.conversions import (
     what_if_inputs,
     wind_from_msg,
 )
+from oei_advisor.ros.input_cdr import CdrError, air_data_reader, engine_state_reader
 
 # Latched advisories: a display that starts late gets the last one at once.
 ADVISORY_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
@@ -145,10 +144,15 @@ class AdvisorRuntime:
         self.pub_turn = publisher(TurnAdvisory, "advisor/turn", ADVISORY_QOS)
         self.pub_diag = publisher(DiagnosticArray, "/diagnostics", 10)
         self._publishers_held = [self.pub_speed, self.pub_trim, self.pub_turn, self.pub_diag]
+        # the inputs are taken as CDR bytes and read straight into the core's inputs
+        # (input_cdr: a quarter of rclpy's message objects' cost, on every sample)
+        self._read_air, self._read_engines = air_data_reader(), engine_state_reader()
+        self._undecodable = 0
         self._subscriptions_held = [
-            self.create_subscription(AirData, "air_data", self._on_air_data, INPUT_QOS),
+            self.create_subscription(AirData, "air_data", self._on_air_data, INPUT_QOS,
+                                     raw=True),
             self.create_subscription(EngineState, "engine_state", self._on_engine_state,
-                                     INPUT_QOS),
+                                     INPUT_QOS, raw=True),
             self.create_subscription(Vector3Stamped, "wind", self._on_wind, INPUT_QOS)]
         self._services_held = [
             self.create_service(EvaluateCondition, "advisor/evaluate", self._on_evaluate),
@@ -267,12 +271,29 @@ class AdvisorRuntime:
             self.publish_advisories(problem or f"no advisory for {silent:.1f} s")
 
     # -- inputs and outputs ----------------------------------------------------------------
-    def _on_air_data(self, msg: AirData) -> None:
-        self.advisor.update_air_data(air_data_from_msg(msg), received_s=self._now_s())
+    def _decoded(self, read: Any, data: bytes, topic: str) -> Any:
+        """The sample, or None when its bytes are not a sample (said in the log, counted: the
+        advisories then age into INVALID 'stale' unless good samples follow)."""
+        try:
+            return read(data)
+        except CdrError as exc:
+            self._undecodable += 1
+            self.get_logger().warning(f"{topic}: sample dropped ({self._undecodable} so far): "
+                                      f"{exc}", throttle_duration_sec=5.0)
+            return None
 
-    def _on_engine_state(self, msg: EngineState) -> None:
-        changed = self.advisor.update_engine_state(engine_state_from_msg(msg),
-                                                   received_s=self._now_s())
+    def _on_air_data(self, data: bytes) -> None:
+        received_s = self._now_s()
+        air = self._decoded(self._read_air, data, "air_data")
+        if air is not None:
+            self.advisor.update_air_data(air, received_s=received_s)
+
+    def _on_engine_state(self, data: bytes) -> None:
+        received_s = self._now_s()
+        state = self._decoded(self._read_engines, data, "engine_state")
+        if state is None:
+            return
+        changed = self.advisor.update_engine_state(state, received_s=received_s)
         if changed or self.publish_on_input:   # engine configuration changed: at once
             self.publish_advisories()
 

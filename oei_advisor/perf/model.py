@@ -8,6 +8,7 @@ All inputs broadcast (numpy), so a whole speed sweep is one call.
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass, replace
 from typing import NamedTuple
 
@@ -154,6 +155,18 @@ class PerformanceModel:
                       load_factor: ArrayLike = 1.0) -> np.ndarray:
         """Eq. 14: Vs = sqrt(2 n W / (ρ S CLmax)), clean CLmax (broadcasts; floats in, a
         float out)."""
+        if type(density_kgpm3) is float and type(mass_kg) is float and \
+                type(load_factor) in (float, int):
+            # the per-input path (two calls per sample): math, not numpy's array machinery
+            # the same operations in the same order as the array path: the same float
+            n_w = 2.0 * G0_MPS2 * (mass_kg * load_factor)
+            rho_s_cl = density_kgpm3 * (self.wing_area_m2 * self.aircraft.aero.cl_max_clean)
+            if rho_s_cl == 0:          # as numpy: ±inf, or NaN for 0/0
+                q = math.nan if n_w == 0 or math.isnan(n_w) else \
+                    math.copysign(math.inf, n_w) * math.copysign(1.0, rho_s_cl)
+            else:
+                q = n_w / rho_s_cl
+            return math.sqrt(q) if q >= 0 else math.nan
         return np.sqrt(2.0 * G0_MPS2 * np.multiply(mass_kg, load_factor) / (
             np.multiply(density_kgpm3, self.wing_area_m2 * self.aircraft.aero.cl_max_clean)))
 

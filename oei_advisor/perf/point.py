@@ -80,8 +80,7 @@ def trim_from_values(model: PerformanceModel, mach: float, tas: float, rudder: f
         if ratio > worst:                   # the first of equals, as max() would pick
             worst, worst_name = ratio, name
     limiting = worst_name if worst > 1.0 else ""
-    with np.errstate(invalid="ignore", divide="ignore"):
-        fraction = (drag - drag_clean) / drag_clean if drag_clean else math.nan
+    fraction = (drag - drag_clean) / drag_clean if drag_clean else math.nan  # floats: no warning
     return TrimState(mach, tas, rudder, aileron, elevator, bank, alpha, beta, fraction, drag,
                      fuel_flow, limiting, cl)
 

@@ -22,6 +22,7 @@ from oei_advisor_msgs.msg import (
 )
 
 from oei_advisor.advisor.core import Advisor, AdvisorConfig
+from oei_advisor.bag.msgdefs import full_definition
 from oei_advisor.bag.reader import Bag
 from oei_advisor.perf.cruise import Objective, Schedule
 from oei_advisor.ros.bag_messages import typestore_from
@@ -32,7 +33,7 @@ from oei_advisor.ros.conversions import (
     stamp_to_s,
     wind_from_msg,
 )
-from oei_advisor.ros.fast_decode import decode
+from oei_advisor.ros.input_cdr import UnsupportedLayoutError, reader_for
 
 INVALID = AdvisoryStatus.INVALID
 # (field, absolute tolerance, relative tolerance); NaN must match NaN
@@ -179,15 +180,37 @@ def _by_stamp(bag: Bag, topic: str, store: Any) -> dict[int, list]:
     return out
 
 
+def _input_reader(bag: Bag, topic: str, store: Any, convert: Any) -> Any:
+    """bytes -> the core's input for one input topic: the direct CDR reader when the bag's
+    definition is the installed one (every bag of this version), else the bag's own
+    definition through rosbags (an older or foreign definition still reads by field name)."""
+    kinds = {c.type_name: c.schema_text for c in bag.channels.values() if c.topic == topic}
+    if len(kinds) == 1:
+        type_name, schema = next(iter(kinds.items()))
+        try:
+            if not schema or schema == full_definition(type_name):
+                return reader_for(type_name)
+        except (KeyError, UnsupportedLayoutError, LookupError):
+            pass
+        return lambda data: convert(store.deserialize_cdr(data, type_name))
+    return None
+
+
+def _samples(bag: Bag, topic: str, store: Any, convert: Any) -> _Feed:
+    """One input topic's samples, decoded, in log-time order."""
+    messages = bag.topic_messages(topic)
+    read = _input_reader(bag, topic, store, convert) if messages else None
+    if read is None:      # none, or a topic recorded under more than one type
+        decoded = [convert(store.deserialize_cdr(m.data, m.type_name)) for m in messages]
+    else:
+        decoded = list(map(read, (m.data for m in messages)))
+    return _Feed([(m.log_time_ns, x.stamp_s, x) for m, x in zip(messages, decoded, strict=True)])
+
+
 def _recording(bag: Bag, ns: str) -> _Recording:
-    air, eng = _Feed(), _Feed()
-    for m in bag.topic_messages(f"{ns}/air_data"):
-        a = air_data_from_msg(decode(m.data, "oei_advisor_msgs/msg/AirData"))
-        air.samples.append((m.log_time_ns, a.stamp_s, a))
-    for m in bag.topic_messages(f"{ns}/engine_state"):
-        e = engine_state_from_msg(decode(m.data, "oei_advisor_msgs/msg/EngineState"))
-        eng.samples.append((m.log_time_ns, e.stamp_s, e))
     store = _store(bag)
+    air = _samples(bag, f"{ns}/air_data", store, air_data_from_msg)
+    eng = _samples(bag, f"{ns}/engine_state", store, engine_state_from_msg)
     wind = _Feed()
     for m in bag.topic_messages(f"{ns}/wind"):
         w = wind_from_msg(store.deserialize_cdr(m.data, m.type_name))
