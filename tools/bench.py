@@ -7,7 +7,11 @@
               Mach: the condition's solution is reused, the trim re-read)
   sweep       the 1,254-point sweep of issue 11 (38 altitudes x 11 masses x 3 engine states)
   latency     input publish -> advisory receipt over DDS (advisor in its own process, inputs at
-              50 Hz, 50 Hz timer), beside the bare rclpy one-hop latency in the same run
+              50 Hz, 50 Hz timer), beside the bare rclpy one-hop latency in the same run.
+              Each input is stamped as it is published (as a sensor stamps its sample) and an
+              advisory carries its newest input's stamp, so the latency runs from the input
+              that completed it; the ping goes half a period after the inputs, so that the
+              reference hop and the advisory do not queue behind each other on 2 cores
   latency_on_input   the same with publish_on_input (an advisory per input sample)
   bridge      the sim bridge's speed in x real time while it publishes at 50 Hz
   recorder    recorder throughput (small messages flat out; 10 topics x 100 Hz) and loss,
@@ -206,17 +210,24 @@ def bench_latency(seconds: float, on_input: bool = False, executor: str = "singl
             ex.spin_once(timeout_sec=0.01)
         adv_lat.clear()
         next_t = time.monotonic()
+        next_ping = next_t + 0.01
         t_end = time.monotonic() + seconds
         while time.monotonic() < t_end:
             if time.monotonic() >= next_t:
-                t = now()
-                pub_air.publish(air_data_to_msg(air(t)))
-                pub_eng.publish(engine_state_to_msg(engines(t)))
+                a = air_data_to_msg(air(0.0))
+                e = engine_state_to_msg(engines(0.0))
+                a.header.stamp = clock.now().to_msg()
+                pub_air.publish(a)
+                e.header.stamp = clock.now().to_msg()
+                pub_eng.publish(e)
+                next_t += 0.02
+            if time.monotonic() >= next_ping:
                 h = Header()
                 h.stamp = clock.now().to_msg()
                 pub_ping.publish(h)
-                next_t += 0.02
-            ex.spin_once(timeout_sec=max(0.0, min(0.002, next_t - time.monotonic())))
+                next_ping += 0.02
+            ex.spin_once(timeout_sec=max(0.0, min(0.002, next_t - time.monotonic(),
+                                                  next_ping - time.monotonic())))
     finally:
         node.destroy_node()
         rclpy.shutdown(context=ctx)
