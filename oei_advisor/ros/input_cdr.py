@@ -142,8 +142,9 @@ def engine_state_reader() -> Callable[[bytes | memoryview], EngineStateInput]:
     if [n for n, _ in tail] != ["fuel_mass_kg", "gross_mass_kg"]:
         raise UnsupportedLayoutError(f"EngineState's numbers are {[n for n, _ in tail]}")
     element_order = _positions(element, [f.name for f in fields(EngineInput)], "EngineInput")
-    element_cache: dict[int, struct.Struct] = {}
-    tail_cache: dict[int, struct.Struct] = {}
+    width = len(element)
+    # one struct for the engines and the numbers after them, per (offset mod 8, engine count)
+    bodies: dict[tuple[int, int], struct.Struct] = {}
 
     def read(data: bytes | memoryview) -> EngineStateInput:
         stamp_s, end = _read_header(data)
@@ -154,21 +155,17 @@ def engine_state_reader() -> Callable[[bytes | memoryview], EngineStateInput]:
         pos += 4
         if count > 16:
             raise CdrError(f"{count} engines is not an engine state")
-        engines = []
-        for _ in range(count):
-            s = _body_struct(element, element_cache, pos)
-            start = pos - pos % 8
-            if _ORIGIN + start + s.size > len(data):
-                raise CdrError(f"{len(data)} bytes is too short for {count} engines")
-            values = s.unpack_from(data, _ORIGIN + start)
-            engines.append(EngineInput(*element_order(values)))
-            pos = start + s.size
-        t = _body_struct(tail, tail_cache, pos)
-        start = pos - pos % 8
-        if _ORIGIN + start + t.size > len(data):
-            raise CdrError(f"{len(data)} bytes is too short for EngineState")
-        fuel, gross = t.unpack_from(data, _ORIGIN + start)
-        return EngineStateInput(stamp_s, tuple(engines), fuel, gross)
+        key = (pos % 8, count)
+        body = bodies.get(key)
+        if body is None:
+            body = bodies[key] = _struct_of(element * count + tail, key[0])
+        start = pos - key[0]
+        if _ORIGIN + start + body.size > len(data):
+            raise CdrError(f"{len(data)} bytes is too short for {count} engines")
+        values = body.unpack_from(data, _ORIGIN + start)
+        engines = tuple(EngineInput(*element_order(values[k:k + width]))
+                        for k in range(0, count * width, width))
+        return EngineStateInput(stamp_s, engines, values[-2], values[-1])
 
     return read
 
