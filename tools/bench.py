@@ -88,6 +88,25 @@ def _cpu_s(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
+def _machine_reference_ms() -> float:
+    """A fixed workload of the kind the core runs (small numpy operations and Python float
+    arithmetic), median of 7: how fast this machine is at the moment. Its speed wanders by up
+    to 2x within minutes (a shared virtual machine), which the compute figures inherit; this
+    number, printed beside them, tells a slow spell from a slower core."""
+    x = np.linspace(0.3, 0.8, 149)
+    times = []
+    for _ in range(7):
+        t0 = time.perf_counter()
+        acc = 0.0
+        for i in range(300):
+            y = np.sqrt(x * (1.0 + i * 1e-6)) + x * x
+            acc += float(y[i % 149])
+            for k in range(20):
+                acc += math.sin(k * 0.1) * 1.0001
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times)) * 1e3
+
+
 def bench_compute() -> None:
     from oei_advisor.advisor import Advisor
     from oei_advisor.advisor.inputs import (
@@ -101,6 +120,7 @@ def bench_compute() -> None:
     from oei_advisor.perf.model import EngineOut, PerformanceModel
     from oei_advisor.perf.point import analyse_point
 
+    before = _machine_reference_ms()
     model = PerformanceModel()
     for eo, key in ((EngineOut.NONE, "compute_aeo_ms"), (EngineOut.RIGHT, "compute_oei_ms")):
         analyse_point(model, 10000 * FT_TO_M, 60000.0, eo)
@@ -135,6 +155,10 @@ def bench_compute() -> None:
            f"median {np.median(ms):.3f} ms, p99 {np.percentile(ms, 99):.3f} ms; compute alone "
            f"median {np.median(cms):.3f} ms", core_per_input_ms=float(np.median(ms)),
            core_compute_ms=float(np.median(cms)))
+    after = _machine_reference_ms()
+    report("compute: machine reference (a fixed workload, before / after)",
+           f"{before:.2f} / {after:.2f} ms (lower is a quicker machine)",
+           machine_reference_ms=(before + after) / 2)
 
 
 def bench_sweep() -> None:
@@ -284,7 +308,9 @@ def _raw_ceiling(topic: str, publisher_args: list[str]) -> float:
     return int(got) / max(float(span), 1e-9)
 
 
-def _record(topics: list[str], publisher_args: list[str], label: str, key: str = "") -> None:
+def _record(topics: list[str], publisher_args: list[str], label: str, key: str = "",
+            quiet: bool = False) -> float:
+    """Record the publisher's flood with oei-record: messages per second in the bag."""
     from oei_advisor.bag.reader import read_bag
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -302,19 +328,28 @@ def _record(topics: list[str], publisher_args: list[str], label: str, key: str =
         got = len(b.messages)
         size = sum(len(m.data) for m in b.messages)
         span = b.duration_s or float(seconds)
-        report(f"recorder: {label}", f"{got / span:,.0f} msg/s, {size / span / 1e6:.2f} MB/s, "
-               f"{int(sent) - got} lost of {int(sent)}",
-               **({key: got / span} if key else {}))
+        if not quiet:
+            report(f"recorder: {label}", f"{got / span:,.0f} msg/s, {size / span / 1e6:.2f} "
+                   f"MB/s, {int(sent) - got} lost of {int(sent)}",
+                   **({key: got / span} if key else {}))
+        return got / span
 
 
 def bench_recorder() -> None:
-    _record(["/bench/t0"], ["flat", "1", "10"], "small messages flat out, 1 topic",
-            "recorder_msgps")
-    ceiling = _raw_ceiling("/bench/t0", ["flat", "1", "10"])
+    """The recorder against the bare raw subscriber, run A-B-B-A (recorder, ceiling, ceiling,
+    recorder): this machine's speed drifts within a minute, and the order cancels a drift that
+    is linear over the four runs; each figure is the mean of its two runs."""
+    flood = ["flat", "1", "10"]
+    first = _record(["/bench/t0"], flood, "", quiet=True)
+    ceilings = [_raw_ceiling("/bench/t0", flood), _raw_ceiling("/bench/t0", flood)]
+    second = _record(["/bench/t0"], flood, "", quiet=True)
+    recorder, ceiling = (first + second) / 2, sum(ceilings) / 2
+    report("recorder: small messages flat out, 1 topic (mean of 2, A-B-B-A)",
+           f"{recorder:,.0f} msg/s ({first:,.0f}, {second:,.0f})", recorder_msgps=recorder)
     report("recorder ceiling: bare rclpy raw subscriber, flooded the same way",
-           f"{ceiling:,.0f} msg/s (recorder at "
-           f"{100 * FIGURES.get('recorder_msgps', float('nan')) / ceiling:.0f} % of it)",
-           rclpy_ceiling_msgps=ceiling)
+           f"{ceiling:,.0f} msg/s ({ceilings[0]:,.0f}, {ceilings[1]:,.0f}); recorder at "
+           f"{100 * recorder / ceiling:.0f} % of it", rclpy_ceiling_msgps=ceiling,
+           recorder_fraction_of_ceiling=recorder / ceiling)
     _record([f"/bench/t{i}" for i in range(10)], ["rate", "10", "20"], "10 topics x 100 Hz")
 
 
