@@ -309,8 +309,9 @@ def _raw_ceiling(topic: str, publisher_args: list[str]) -> float:
 
 
 def _record(topics: list[str], publisher_args: list[str], label: str, key: str = "",
-            quiet: bool = False) -> float:
-    """Record the publisher's flood with oei-record: messages per second in the bag."""
+            quiet: bool = False) -> tuple[float, int, int]:
+    """Record the publisher's flood with oei-record: (messages per second in the bag, lost,
+    sent)."""
     from oei_advisor.bag.reader import read_bag
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -332,7 +333,7 @@ def _record(topics: list[str], publisher_args: list[str], label: str, key: str =
             report(f"recorder: {label}", f"{got / span:,.0f} msg/s, {size / span / 1e6:.2f} "
                    f"MB/s, {int(sent) - got} lost of {int(sent)}",
                    **({key: got / span} if key else {}))
-        return got / span
+        return got / span, int(sent) - got, int(sent)
 
 
 def bench_recorder() -> None:
@@ -340,12 +341,13 @@ def bench_recorder() -> None:
     recorder): this machine's speed drifts within a minute, and the order cancels a drift that
     is linear over the four runs; each figure is the mean of its two runs."""
     flood = ["flat", "1", "10"]
-    first = _record(["/bench/t0"], flood, "", quiet=True)
+    (first, lost1, sent1) = _record(["/bench/t0"], flood, "", quiet=True)
     ceilings = [_raw_ceiling("/bench/t0", flood), _raw_ceiling("/bench/t0", flood)]
-    second = _record(["/bench/t0"], flood, "", quiet=True)
+    (second, lost2, sent2) = _record(["/bench/t0"], flood, "", quiet=True)
     recorder, ceiling = (first + second) / 2, sum(ceilings) / 2
     report("recorder: small messages flat out, 1 topic (mean of 2, A-B-B-A)",
-           f"{recorder:,.0f} msg/s ({first:,.0f}, {second:,.0f})", recorder_msgps=recorder)
+           f"{recorder:,.0f} msg/s ({first:,.0f}, {second:,.0f}), {lost1 + lost2} lost of "
+           f"{sent1 + sent2}", recorder_msgps=recorder)
     report("recorder ceiling: bare rclpy raw subscriber, flooded the same way",
            f"{ceiling:,.0f} msg/s ({ceilings[0]:,.0f}, {ceilings[1]:,.0f}); recorder at "
            f"{100 * recorder / ceiling:.0f} % of it", rclpy_ceiling_msgps=ceiling,

@@ -3,7 +3,9 @@
     oei-record -o BAG_DIR [TOPIC ...] [--all] [--max-bytes N] [--max-duration S]
                [--ros-args -p use_sim_time:=true]
 
-Raw (serialized) subscriptions: nothing is deserialized on the hot path. Each topic is
+Raw (serialized) subscriptions: nothing is deserialized on the hot path, and each dispatch
+takes every sample already queued on its subscription (the executor's per-dispatch cost is what
+limits a Python recorder; taking the queue at once is what keeps up with a flood). Each topic is
 subscribed once a publisher appears, with a QoS adapted to the publishers' offers (reliable
 only if all offer it, transient-local only if all do, as rosbag2 does). Log time = receive
 time on the node clock; publish time = the DDS source timestamp. SIGINT and SIGTERM close the
@@ -26,6 +28,7 @@ from typing import Any
 
 import rclpy
 from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import InvalidHandle
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -40,6 +43,7 @@ from oei_advisor.ros.qos_profiles import from_rclpy
 EXCLUDED_BY_DEFAULT = {"/rosout", "/parameter_events"}
 DISCOVERY_PERIOD_S = 0.25
 LOSS_LOG_PERIOD_S = 5.0
+DRAIN_MAX = 256              # queued samples taken per dispatch beyond the executor's one
 
 
 @dataclass
@@ -115,6 +119,26 @@ class RecorderNode(Node):
             self.get_logger().info(f"recording {topic} [{type_name}]")
 
     def _on_message(self, topic: str, data: bytes, info: dict) -> None:
+        """The executor's sample, then whatever else is already queued on the subscription
+        (up to :data:`DRAIN_MAX`): rclpy's executor spends ten times the recording's own cost
+        on each dispatch (a wait set, a task, a coroutine per message), so taking the queue in
+        one dispatch is what lets the recorder keep up with a flood. Order is kept: the queue
+        is taken oldest first."""
+        self._record(topic, data, info)
+        sub = self.subscriptions_by_topic.get(topic)
+        if sub is None:
+            return
+        for _ in range(DRAIN_MAX):
+            try:
+                with sub.handle:
+                    taken = sub.handle.take_message(sub.msg_type, sub.raw)
+            except InvalidHandle:       # destroyed meanwhile (shutdown)
+                return
+            if taken is None:
+                return
+            self._record(topic, *taken)
+
+    def _record(self, topic: str, data: bytes, info: dict) -> None:
         log_ns = self.get_clock().now().nanoseconds
         if log_ns == 0:                 # use_sim_time before the first /clock: no time yet
             self.dropped_before_clock += 1
@@ -139,8 +163,10 @@ class RecorderNode(Node):
         st.last_source_ns = max(st.last_source_ns, source_ns)
         st.lost += lost
         st.out_of_order += old
+        if not (lost or old):
+            return
         now = self.steady.now().nanoseconds * 1e-9
-        if (lost or old) and now - st.logged_at_s >= LOSS_LOG_PERIOD_S:
+        if now - st.logged_at_s >= LOSS_LOG_PERIOD_S:
             st.logged_at_s = now
             self.get_logger().warning(f"{topic}: {st.lost} sample(s) lost, {st.out_of_order} "
                                       f"out of order so far (of {st.received} received)")
