@@ -319,3 +319,40 @@ def test_stopped_clock_is_invalid() -> None:
         assert r.speed[-1].status.validity == AdvisoryStatus.INVALID
     finally:
         assert r.close() == 0
+
+
+def test_with_publish_on_input_the_timer_is_a_heartbeat_that_never_delays_staleness() -> None:
+    """publish_on_input at 10 Hz timer, inputs at 20 Hz: every advisory is made from a new
+    input (the timer's ticks, which would repeat the last input's stamps and delay the next
+    input's advisory, are skipped); when the inputs stop, the timer speaks again and says
+    'stale' once the timeout (0.4 s here) has passed."""
+    r = Rig("publish_on_input:=true", "staleness_timeout_s:=0.4")
+    try:
+        assert r.feed_until(lambda: valid(r.speed[-1] if r.speed else None), 30.0)
+        t0 = r.now()
+        end = t0 + 3.0
+        while r.now() < end:
+            r.feed()
+            r.h.spin_for(0.05)
+        r.h.spin_for(0.3)
+        flowing = [m for m in r.speed if m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+                   >= t0 + 0.5]
+        assert len(flowing) > 20
+        # a repeat of an input's stamp is a timer tick: allowed only once the heartbeat window
+        # (min(1.5 periods, half the timeout) = 0.15 s) has passed since that input (this
+        # harness's own loop can pause that long); without the skip, ticks repeat at any age
+        seen: set[float] = set()
+        for m in flowing:
+            stamp = _stamp_s(m)
+            if stamp in seen:
+                age = m.computed_at.sec + m.computed_at.nanosec * 1e-9 - stamp
+                assert age >= 0.15 - 0.01, f"a timer tick repeated a {age:.3f} s old input"
+            seen.add(stamp)
+        stopped = r.now()
+        assert r.h.spin_until(lambda: r.speed[-1].status.validity == AdvisoryStatus.INVALID
+                              and "stale" in r.speed[-1].status.reason, 5.0)
+        computed = r.speed[-1].computed_at.sec + r.speed[-1].computed_at.nanosec * 1e-9
+        # the first INVALID one: within a timer period (0.1 s) and some slack of the timeout
+        assert computed - stopped < 0.4 + 0.1 + 0.5
+    finally:
+        assert r.close() == 0

@@ -110,7 +110,8 @@ PARAMETERS: dict[str, tuple[Any, str, dict]] = {
     "perf_factor_time_constant_s": (30.0, "perf factor filter time constant (input time)",
                                     {"floating_point_range": _float_range(1.0, 3600.0)}),
     "publish_on_input": (False, "also compute and publish on every engine_state sample (lowest "
-                         "latency; the timer still runs)", {}),
+                         "latency; the timer is then a heartbeat, skipped while input "
+                         "advisories flow)", {}),
     "frame_id": ("base_link", "frame_id of the advisories' headers", {"read_only": True}),
 }
 
@@ -158,10 +159,11 @@ class AdvisorRuntime:
             self.create_service(EvaluateCondition, "advisor/evaluate", self._on_evaluate),
             self.create_service(PlanPatrol, "advisor/plan_patrol", self._on_plan_patrol)]
         self.timer = self.create_timer(1.0 / self.get_parameter("advisory_rate_hz").value,
-                                       self.publish_advisories)
+                                       self._on_timer)
         # the watchdog runs on the steady clock: it fires even when sim time stands still
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_publish_steady_s = self._steady_s()
+        self._last_input_publish_steady_s = -1e9
         self._last_ros_ns = -1
         self._ros_clock_moved_steady_s = self._steady_s()
         self.watchdog = self.create_timer(WATCHDOG_PERIOD_S, self._watchdog, clock=self._steady)
@@ -233,7 +235,7 @@ class AdvisorRuntime:
             self.timer.cancel()
             self.destroy_timer(self.timer)
             self.timer = self.create_timer(1.0 / float(overrides["advisory_rate_hz"]),
-                                           self.publish_advisories)
+                                           self._on_timer)
         return SetParametersResult(successful=True)
 
     # -- clock -----------------------------------------------------------------------------
@@ -296,6 +298,21 @@ class AdvisorRuntime:
         changed = self.advisor.update_engine_state(state, received_s=received_s)
         if changed or self.publish_on_input:   # engine configuration changed: at once
             self.publish_advisories()
+            self._last_input_publish_steady_s = self._steady_s()
+
+    def _on_timer(self) -> None:
+        """The regular advisory. With ``publish_on_input`` it is a heartbeat: a tick is skipped
+        when an input made an advisory less than min(1.5 periods, half the staleness timeout)
+        ago. Such a tick would only repeat that advisory (its inputs are younger than the
+        timeout, so it would say the same) and its work would delay the next input's (`make
+        bench`, latency). Staleness is never said later than without the skip: a tick that
+        could find the inputs stale is not skipped."""
+        if self.publish_on_input and self.active:
+            window = min(1.5 / float(self.get_parameter("advisory_rate_hz").value),
+                         0.5 * float(self.get_parameter("staleness_timeout_s").value))
+            if self._steady_s() - self._last_input_publish_steady_s < window:
+                return
+        self.publish_advisories()
 
     def _on_wind(self, msg: Vector3Stamped) -> None:
         self.advisor.update_wind(wind_from_msg(msg), received_s=self._now_s())
