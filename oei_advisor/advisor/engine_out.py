@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from oei_advisor.advisor.inputs import SIDE_LEFT, SIDE_RIGHT, EngineStateInput
+from oei_advisor.advisor.inputs import SIDE_LEFT, SIDE_RIGHT, EngineInput, EngineStateInput
 from oei_advisor.perf.model import EngineOut
 
 # A lit CFM56 idles at about 20 % N1 on the ground and much higher in flight; a windmilling fan
@@ -79,10 +79,47 @@ def _decaying(e, stamp_s: float, memory: dict[int, EngineMemory]) -> bool:
             and e.fuel_flow_kgps <= prev.fuel_flow_kgps * (1 + FUEL_DECAY_NOISE_FRACTION))
 
 
+def _plain(e: EngineInput) -> bool | None:
+    """True: running, and it shows; False: stopped, fan and fuel flow down (no note, no
+    transient, no disagreement); None: anything else (the full assessment decides)."""
+    n1, ff = e.n1_fraction, e.fuel_flow_kgps
+    if e.running:
+        if n1 >= N1_RUNNING_MIN and ff >= FUEL_FLOW_RUNNING_MIN_KGPS and \
+                math.isfinite(n1) and math.isfinite(ff):
+            return True
+        return None
+    if 0.0 <= n1 < N1_RUNNING_MIN and 0.0 <= ff < FUEL_FLOW_RUNNING_MIN_KGPS:
+        return False
+    return None
+
+
+_PLAIN_OUT = {(True, True): EngineOut.NONE, (True, False): EngineOut.RIGHT,
+              (False, True): EngineOut.LEFT}
+
+
 def assess_engines(state: EngineStateInput, engine_count: int = 2,
                    memory: dict[int, EngineMemory] | None = None) -> EngineAssessment:
     """Which engine is out, from one sample and (for the shutdown transient) the memory of
-    the previous good one."""
+    the previous good one. Two engines, one each side, each plainly running or plainly
+    stopped (every sample of a steady flight): decided at once, with the same answer the full
+    assessment gives (``test_engine_assessment_fast_path``)."""
+    engines = state.engines
+    if engine_count == 2 and len(engines) == 2:
+        a, b = engines
+        up_a, up_b = _plain(a), _plain(b)
+        if up_a is not None and up_b is not None and {a.side, b.side} == _BOTH_SIDES:
+            left, right = (up_a, up_b) if a.side == SIDE_LEFT else (up_b, up_a)
+            out = _PLAIN_OUT.get((left, right))
+            return EngineAssessment(out, (up_a, up_b), out is None, ())
+    return assess_engines_in_full(state, engine_count, memory)
+
+
+_BOTH_SIDES = {SIDE_LEFT, SIDE_RIGHT}
+
+
+def assess_engines_in_full(state: EngineStateInput, engine_count: int = 2,
+                           memory: dict[int, EngineMemory] | None = None) -> EngineAssessment:
+    """:func:`assess_engines`, every case in words."""
     memory = memory or {}
     problems: list[str] = []
     notes: list[str] = []

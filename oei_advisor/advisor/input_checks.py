@@ -38,7 +38,13 @@ from __future__ import annotations
 
 import math
 
-from oei_advisor.advisor.inputs import SIDE_LEFT, AirDataInput, EngineStateInput, WindInput
+from oei_advisor.advisor.inputs import (
+    SIDE_LEFT,
+    SIDE_RIGHT,
+    AirDataInput,
+    EngineStateInput,
+    WindInput,
+)
 from oei_advisor.aircraft.loader import Aircraft
 
 # The model's altitude range: ISA is coded to 20 km, the thrust table ends at 45 kft; the
@@ -182,7 +188,31 @@ def check_masses(gross_mass_kg: float, fuel_mass_kg: float | None, aircraft: Air
 
 
 def check_engines(state: EngineStateInput, aircraft: Aircraft) -> list[str]:
-    """Rules E2 and E3."""
+    """Rules E2 and E3. A sample that keeps every bound is passed at once (no words to build);
+    any other goes through :func:`check_engines_in_full` (``test_engine_checks_fast_path``)."""
+    p = aircraft.propulsion
+    engines = state.engines
+    if len(engines) == p.engine_count:
+        static = p.static_thrust_sea_level_n
+        lo, hi = p.min_thrust_over_static * static, p.max_thrust_over_static * static
+        sides = p.engine_sides
+        seen = set()
+        for e in engines:
+            i = e.index
+            if not (0 <= i < p.engine_count and i not in seen and
+                    e.side == (SIDE_LEFT if sides[i] == "left" else SIDE_RIGHT) and
+                    0.0 <= e.n1_fraction <= p.max_n1_fraction and
+                    0.0 <= e.fuel_flow_kgps <= p.max_fuel_flow_kgps and
+                    (math.isnan(e.thrust_n) or lo <= e.thrust_n <= hi)):
+                break
+            seen.add(i)
+        else:
+            return []
+    return check_engines_in_full(state, aircraft)
+
+
+def check_engines_in_full(state: EngineStateInput, aircraft: Aircraft) -> list[str]:
+    """Rules E2 and E3, every breach in words."""
     p = aircraft.propulsion
     if len(state.engines) != p.engine_count:
         return [f"engine_state lists {len(state.engines)} engines, the aircraft has "
