@@ -233,6 +233,7 @@ class Advisor:
         self._engine_memory: dict[int, EngineMemory] = {}
         self._checked: dict[int, tuple[object, list[str]]] = {}
         self._diagnostics_memo: tuple[tuple, tuple[DiagnosticEntry, ...]] | None = None
+        self._entry_memo: tuple[tuple, DiagnosticEntry] | None = None
         self.last_engine_out: EngineOut | None = None
 
     # -- configuration ---------------------------------------------------------------------
@@ -628,12 +629,23 @@ class Advisor:
         turn_status = Status(Validity.VALID, rec.reason) if rec.preferred is not TurnSide.NONE \
             else Status(Validity.DEGRADED, rec.reason)
         turn = TurnAdvice(stamp, turn_status, rec)
-        result = DiagnosticEntry("oei_advisor: advisory", int(validity),
-                                 status.reason or "advisories valid",
-                                 (("target_mach", f"{target_mach:.4f}"),
-                                  ("ceiling_m", f"{point.ceiling_m:.0f}")))
+        result = self._advisory_entry(validity, status.reason, target_mach, point.ceiling_m)
         return Advisories(now_s, speed, trim, turn, (*diagnostics, result), engine_out,
                           *self._input_stamps())
+
+    def _advisory_entry(self, validity: Validity, reason: str, target_mach: float,
+                        ceiling_m: float) -> DiagnosticEntry:
+        """The advisory's /diagnostics entry: the same one while what it says is the same."""
+        key = (validity, reason, target_mach, ceiling_m)
+        memo = self._entry_memo
+        if memo is not None and memo[0] == key:
+            return memo[1]
+        entry = DiagnosticEntry("oei_advisor: advisory", int(validity),
+                                reason or "advisories valid",
+                                (("target_mach", f"{target_mach:.4f}"),
+                                 ("ceiling_m", f"{ceiling_m:.0f}")))
+        self._entry_memo = (key, entry)
+        return entry
 
     def _speed_advice(self, stamp: float, status: Status, point: PointAnalysis,
                       shutdown: PointAnalysis | None, assessment: EngineAssessment,

@@ -108,13 +108,19 @@ def assess_engines(state: EngineStateInput, engine_count: int = 2,
         a, b = engines
         up_a, up_b = _plain(a), _plain(b)
         if up_a is not None and up_b is not None and {a.side, b.side} == _BOTH_SIDES:
-            left, right = (up_a, up_b) if a.side == SIDE_LEFT else (up_b, up_a)
-            out = _PLAIN_OUT.get((left, right))
-            return EngineAssessment(out, (up_a, up_b), out is None, ())
+            key = (up_a, up_b, a.side == SIDE_LEFT)
+            hit = _PLAIN_ASSESSMENTS.get(key)
+            if hit is None:             # one of eight, made once (immutable, shared)
+                left, right = (up_a, up_b) if key[2] else (up_b, up_a)
+                out = _PLAIN_OUT.get((left, right))
+                hit = _PLAIN_ASSESSMENTS[key] = EngineAssessment(out, (up_a, up_b),
+                                                                 out is None, ())
+            return hit
     return assess_engines_in_full(state, engine_count, memory)
 
 
 _BOTH_SIDES = {SIDE_LEFT, SIDE_RIGHT}
+_PLAIN_ASSESSMENTS: dict[tuple[bool, bool, bool], EngineAssessment] = {}
 
 
 def assess_engines_in_full(state: EngineStateInput, engine_count: int = 2,
