@@ -278,10 +278,12 @@ class AdvisorRuntime:
         advisories then age into INVALID 'stale' unless good samples follow)."""
         try:
             return read(data)
-        except CdrError as exc:
+        except Exception as exc:    # CdrError with its reason; anything else is a reader bug,
+            # and an input callback that raised would take the node down with it
             self._undecodable += 1
+            reason = str(exc) if isinstance(exc, CdrError) else f"{type(exc).__name__}: {exc}"
             self.get_logger().warning(f"{topic}: sample dropped ({self._undecodable} so far): "
-                                      f"{exc}", throttle_duration_sec=5.0)
+                                      f"{reason}", throttle_duration_sec=5.0)
             return None
 
     def _on_air_data(self, data: bytes) -> None:
