@@ -43,7 +43,7 @@ def test_one_dispatch_takes_the_whole_queue_in_order(tmp_path: Path) -> None:
             h = Header()
             h.frame_id = str(i)
             pub.publish(h)
-        time.sleep(1.0)               # let DDS deliver the burst into the reader's queue
+        time.sleep(2.0)               # let DDS deliver the burst into the reader's queue
         deadline = time.monotonic() + 20.0
         while recorder.received == 0 and time.monotonic() < deadline:
             ex.spin_once(timeout_sec=0.05)     # one callback per call: timers, or the sample
