@@ -308,10 +308,10 @@ def _raw_ceiling(topic: str, publisher_args: list[str]) -> float:
     return int(got) / max(float(span), 1e-9)
 
 
-def _record(topics: list[str], publisher_args: list[str], label: str, key: str = "",
-            quiet: bool = False) -> tuple[float, int, int]:
+def _record(topics: list[str], publisher_args: list[str], label: str = ""
+            ) -> tuple[float, int, int]:
     """Record the publisher's flood with oei-record: (messages per second in the bag, lost,
-    sent)."""
+    sent); printed as a line when it has a ``label``."""
     from oei_advisor.bag.reader import read_bag
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -329,10 +329,9 @@ def _record(topics: list[str], publisher_args: list[str], label: str, key: str =
         got = len(b.messages)
         size = sum(len(m.data) for m in b.messages)
         span = b.duration_s or float(seconds)
-        if not quiet:
+        if label:
             report(f"recorder: {label}", f"{got / span:,.0f} msg/s, {size / span / 1e6:.2f} "
-                   f"MB/s, {int(sent) - got} lost of {int(sent)}",
-                   **({key: got / span} if key else {}))
+                   f"MB/s, {int(sent) - got} lost of {int(sent)}")
         return got / span, int(sent) - got, int(sent)
 
 
@@ -341,9 +340,9 @@ def bench_recorder() -> None:
     recorder): this machine's speed drifts within a minute, and the order cancels a drift that
     is linear over the four runs; each figure is the mean of its two runs."""
     flood = ["flat", "1", "10"]
-    (first, lost1, sent1) = _record(["/bench/t0"], flood, "", quiet=True)
+    (first, lost1, sent1) = _record(["/bench/t0"], flood)
     ceilings = [_raw_ceiling("/bench/t0", flood), _raw_ceiling("/bench/t0", flood)]
-    (second, lost2, sent2) = _record(["/bench/t0"], flood, "", quiet=True)
+    (second, lost2, sent2) = _record(["/bench/t0"], flood)
     recorder, ceiling = (first + second) / 2, sum(ceilings) / 2
     report("recorder: small messages flat out, 1 topic (mean of 2, A-B-B-A)",
            f"{recorder:,.0f} msg/s ({first:,.0f}, {second:,.0f}), {lost1 + lost2} lost of "

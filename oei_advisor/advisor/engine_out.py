@@ -95,6 +95,8 @@ def _plain(e: EngineInput) -> bool | None:
 
 _PLAIN_OUT = {(True, True): EngineOut.NONE, (True, False): EngineOut.RIGHT,
               (False, True): EngineOut.LEFT}
+_BOTH_SIDES = {SIDE_LEFT, SIDE_RIGHT}
+_PLAIN_ASSESSMENTS: dict[tuple[bool, bool, bool], EngineAssessment] = {}
 
 
 def assess_engines(state: EngineStateInput, engine_count: int = 2,
@@ -117,10 +119,6 @@ def assess_engines(state: EngineStateInput, engine_count: int = 2,
                                                                  out is None, ())
             return hit
     return assess_engines_in_full(state, engine_count, memory)
-
-
-_BOTH_SIDES = {SIDE_LEFT, SIDE_RIGHT}
-_PLAIN_ASSESSMENTS: dict[tuple[bool, bool, bool], EngineAssessment] = {}
 
 
 def assess_engines_in_full(state: EngineStateInput, engine_count: int = 2,

@@ -5,16 +5,18 @@ into a message object through the generated classes' checked setters (a Header a
 per message, 12-15 µs here), and :mod:`conversions` then copies it into an
 :class:`AirDataInput` / :class:`EngineStateInput` (3-4 µs); rosbags' decoder is no quicker
 (6-20 µs). Both messages are a header and fixed-size numbers, so one ``struct`` unpack per
-part reads them (about 2 µs). Used by offline replay (every input of a bag) and by the advisor
-node's raw subscriptions.
+part reads them (3-6 µs with the dataclasses built, most of it the dataclasses). Used by
+offline replay (every input of a bag) and by the advisor node's raw subscriptions.
 
 The layouts are not written by hand: they are built from the installed message classes' own
 field lists (``get_fields_and_field_types``), so a field added to a message moves the layout
 with it; a message holding a type this reader does not lay out (a string, a nested type other
-than the engine status sequence) raises :class:`UnsupportedLayoutError` when the reader is built,
-and the caller decodes through rclpy instead. Only little-endian plain CDR (the encapsulation
-every ROS 2 middleware writes on this platform) is read; anything else, or bytes that are
-short or malformed, raises :class:`CdrError` with the reason.
+than the engine status sequence) raises :class:`UnsupportedLayoutError` when the reader is
+built: offline replay then decodes through rosbags, and the advisor node does not start (the
+message package ships with this one; ``test/test_input_cdr.py`` holds the two together).
+Only little-endian plain CDR (the encapsulation every ROS 2 middleware writes on this
+platform) is read; anything else, or bytes that are short or malformed, raises
+:class:`CdrError` with the reason.
 """
 
 from __future__ import annotations

@@ -180,31 +180,33 @@ def _by_stamp(bag: Bag, topic: str, store: Any) -> dict[int, list]:
     return out
 
 
-def _input_reader(bag: Bag, topic: str, store: Any, convert: Any) -> Any:
-    """bytes -> the core's input for one input topic: the direct CDR reader when the bag's
-    definition is the installed one (every bag of this version), else the bag's own
-    definition through rosbags (an older or foreign definition still reads by field name)."""
-    kinds = {c.type_name: c.schema_text for c in bag.channels.values() if c.topic == topic}
-    if len(kinds) == 1:
-        type_name, schema = next(iter(kinds.items()))
-        try:
-            if not schema or schema == full_definition(type_name):
-                return reader_for(type_name)
-        except (KeyError, UnsupportedLayoutError, LookupError):
-            pass
-        return lambda data: convert(store.deserialize_cdr(data, type_name))
-    return None
+def _input_reader(bag: Bag, topic: str) -> tuple[str, Any] | None:
+    """(type name, bytes -> the core's input) of the direct CDR reader, when the topic's
+    definition in the bag is the installed one (every bag of this version); None otherwise."""
+    channel = bag.channels.get(topic)
+    if channel is None:
+        return None
+    try:
+        if channel.schema_text and channel.schema_text != full_definition(channel.type_name):
+            return None
+        return channel.type_name, reader_for(channel.type_name)
+    except (KeyError, UnsupportedLayoutError, LookupError):
+        return None
 
 
 def _samples(bag: Bag, topic: str, store: Any, convert: Any) -> _Feed:
-    """One input topic's samples, decoded, in log-time order."""
-    messages = bag.topic_messages(topic)
-    read = _input_reader(bag, topic, store, convert) if messages else None
-    if read is None:      # none, or a topic recorded under more than one type
-        decoded = [convert(store.deserialize_cdr(m.data, m.type_name)) for m in messages]
-    else:
-        decoded = list(map(read, (m.data for m in messages)))
-    return _Feed([(m.log_time_ns, x.stamp_s, x) for m, x in zip(messages, decoded, strict=True)])
+    """One input topic's samples, decoded, in log-time order: by the direct reader where it
+    applies, else by the bag's own definition through rosbags (an older or foreign
+    definition still reads by field name)."""
+    fast = _input_reader(bag, topic)
+    samples = []
+    for m in bag.topic_messages(topic):
+        if fast is not None and m.type_name == fast[0]:
+            x = fast[1](m.data)
+        else:
+            x = convert(store.deserialize_cdr(m.data, m.type_name))
+        samples.append((m.log_time_ns, x.stamp_s, x))
+    return _Feed(samples)
 
 
 def _recording(bag: Bag, ns: str) -> _Recording:
