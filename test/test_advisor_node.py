@@ -330,13 +330,18 @@ def test_with_publish_on_input_the_timer_is_a_heartbeat_that_never_delays_stalen
     try:
         assert r.feed_until(lambda: valid(r.speed[-1] if r.speed else None), 30.0)
         t0 = r.now()
-        end = t0 + 3.0
-        while r.now() < end:
+
+        def after_warm_up() -> list:
+            return [m for m in r.speed if _stamp_s(m) >= t0 + 0.5]
+
+        # feed for 3 s at least, and on until 25 advisories have been taken (a loaded machine
+        # takes fewer of the latched, depth-1 advisories per second: the count is not a rate)
+        deadline = t0 + 60.0
+        while (r.now() < t0 + 3.0 or len(after_warm_up()) <= 25) and r.now() < deadline:
             r.feed()
             r.h.spin_for(0.05)
         r.h.spin_for(0.3)
-        flowing = [m for m in r.speed if m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
-                   >= t0 + 0.5]
+        flowing = after_warm_up()
         assert len(flowing) > 20
         # a repeat of an input's stamp is a timer tick: allowed only once the heartbeat window
         # (min(1.5 periods, half the timeout) = 0.15 s) has passed since that input (this
