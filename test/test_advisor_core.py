@@ -38,7 +38,8 @@ def test_oei_advisory_at_10kft_mtow(out: str, live_sign: int) -> None:
     assert a.speed.best_endurance.mach < a.speed.best_range.mach
     assert a.speed.target_mach == pytest.approx(a.speed.best_endurance.mach)  # default objective
     rec = a.turn.recommendation
-    assert rec.preferred is (TurnSide.LEFT if out == "right" else TurnSide.RIGHT)
+    # the steady turn toward the dead engine leaves the larger control margin (issue 22)
+    assert rec.preferred is (TurnSide.RIGHT if out == "right" else TurnSide.LEFT)
     # rudder pushes toward the live engine: +δr is nose-left (toward a live left engine)
     assert a.trim.present.rudder_rad * live_sign > 0
     assert a.trim.advised.rudder_rad * live_sign > 0

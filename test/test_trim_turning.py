@@ -19,7 +19,9 @@ from oei_advisor.perf.trim import (
     max_sideslip_rad,
     rudder_for_sideslip_rad,
 )
-from oei_advisor.perf.turning import TurnSide, coordinated_turn_controls
+from oei_advisor.perf.atmosphere import isa
+from oei_advisor.perf.turn_trim import steady_turn
+from oei_advisor.perf.turning import TurnSide
 
 H10 = 10000 * FT_TO_M
 
@@ -82,9 +84,17 @@ def test_left_engine_out_mirrors_right(model: PerformanceModel) -> None:
     assert float(left.drag_n) == pytest.approx(float(r.drag_n), rel=1e-12)
     tr = preferred_turn(model, 0.45, H10, 60000.0, EngineOut.RIGHT)
     tl = preferred_turn(model, 0.45, H10, 60000.0, EngineOut.LEFT)
-    assert (tr.preferred, tl.preferred) == (TurnSide.LEFT, TurnSide.RIGHT)
-    assert tl.right.min_control_tas_mps == pytest.approx(tr.left.min_control_tas_mps, rel=1e-9)
+    mirror = {TurnSide.LEFT: TurnSide.RIGHT, TurnSide.RIGHT: TurnSide.LEFT}
+    assert tl.preferred is mirror[tr.preferred]
+    if model.name == "corrected":
+        # the steady turn toward the dead engine leaves the larger margin (issue 22); the
+        # thesis variant's Table 8 aileron power (0.046/rad) makes the aileron the tighter
+        # control, and the sides' aileron margins are within 1 % there
+        assert tr.preferred is TurnSide.RIGHT
+    assert tl.right.banked_vmca_tas_mps == pytest.approx(tr.left.banked_vmca_tas_mps, rel=1e-9)
     assert tl.right.rudder_rad == pytest.approx(-tr.left.rudder_rad, abs=1e-12)
+    assert tl.right.aileron_rad == pytest.approx(-tr.left.aileron_rad, abs=1e-12)
+    assert tl.right.turn_min_tas_mps == pytest.approx(tr.left.turn_min_tas_mps, rel=1e-9)
 
 
 @pytest.mark.parametrize("bank_deg", [10.0, 30.0, 45.0, 60.0])
@@ -100,8 +110,7 @@ def test_table24_bank_toward_live_engine_is_better(model: PerformanceModel,
     toward_dead = model.level_flight(0.40, H10, 62820.0, EngineOut.RIGHT, bank_rad=bank)
     assert abs(float(toward_live.rudder_rad)) < abs(float(toward_dead.rudder_rad))
     turn = preferred_turn(model, 0.40, H10, 62820.0, EngineOut.RIGHT, bank)
-    assert turn.left.min_control_tas_mps < turn.right.min_control_tas_mps
-    assert abs(turn.left.yawing_moment_to_balance_nm) < abs(turn.right.yawing_moment_to_balance_nm)
+    assert turn.left.banked_vmca_tas_mps < turn.right.banked_vmca_tas_mps
 
 
 def test_no_straight_flight_trim_at_60_deg_bank_is_nan_and_beyond_limits() -> None:
@@ -118,20 +127,21 @@ def test_no_straight_flight_trim_at_60_deg_bank_is_nan_and_beyond_limits() -> No
         assert trim_state(model, lf).limiting_surface != ""
 
 
-def test_table25_coordinated_turn_needs_more_controls_than_trim(model: PerformanceModel) -> None:
-    """Table 25 / Eq. 50-53 (qualitative): a 20° coordinated turn with the right engine out
-    needs more elevator (pitch-up, i.e. more negative δe) than straight flight, and rudder
-    of the same sign as the OEI trim rudder on both sides."""
-    c = coordinated_turn_controls(model, 0.45, H10, 60000.0, EngineOut.RIGHT,
-                                  np.radians([0.0, 20.0, -20.0]))
+def test_table25_steady_turn_needs_more_controls_than_trim(model: PerformanceModel) -> None:
+    """Table 25 (qualitative): a 20° level turn with the right engine out needs more elevator
+    (pitch-up, i.e. more negative δe) and α than straight flight, and rudder of the same sign
+    as the OEI trim rudder on both sides; more toward the live engine (its yaw rate's damping
+    adds to the thrust moment), less toward the dead one."""
+    t = steady_turn(model, 0.45, isa(H10), 60000.0, EngineOut.RIGHT,
+                    np.radians([0.0, 20.0, -20.0]))
     trim, right, left = 0, 1, 2
-    assert c.elevator_rad[right] < c.elevator_rad[trim]
-    assert c.elevator_rad[left] < c.elevator_rad[trim]
-    assert c.angle_of_attack_rad[right] > c.angle_of_attack_rad[trim]
-    assert np.all(c.rudder_rad > 0)
+    assert t.elevator_rad[right] < t.elevator_rad[trim]
+    assert t.elevator_rad[left] < t.elevator_rad[trim]
+    assert t.angle_of_attack_rad[right] > t.angle_of_attack_rad[trim]
+    assert np.all(t.rudder_rad > 0)
+    assert t.rudder_rad[left] > t.rudder_rad[right]
     # with all engines operating the turn controls are mirror images
-    aeo = coordinated_turn_controls(model, 0.45, H10, 60000.0, EngineOut.NONE,
-                                    np.radians([20.0, -20.0]))
+    aeo = steady_turn(model, 0.45, isa(H10), 60000.0, EngineOut.NONE, np.radians([20.0, -20.0]))
     assert aeo.rudder_rad[0] == pytest.approx(-aeo.rudder_rad[1], abs=1e-12)
     assert aeo.aileron_rad[0] == pytest.approx(-aeo.aileron_rad[1], abs=1e-12)
 

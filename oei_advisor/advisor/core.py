@@ -255,6 +255,7 @@ class Advisor:
         self._entry_memo: tuple[tuple, DiagnosticEntry] | None = None
         self._day_memo: tuple[AirDataInput, tuple[float, str, str]] | None = None
         self.last_engine_out: EngineOut | None = None
+        self._turn_side: tuple[EngineOut | None, TurnSide | None] = (None, None)
 
     # -- configuration ---------------------------------------------------------------------
     def reconfigure(self, **changes: object) -> None:
@@ -681,7 +682,10 @@ class Advisor:
         if math.isfinite(wind_stamp) or self.headwind_override_mps is not None:
             speed = replace(speed, headwind_mps=headwind, wind_stamp_s=wind_stamp)
         trim = self._trim_advice(stamp, air, point, target_mach, target_alt)
-        rec = self._per_point(point, "turn", lambda: recommend_turn(point.turn_margins))
+        # the side advised last for this engine state: the decision's hysteresis
+        previous = self._turn_side[1] if self._turn_side[0] is engine_out else None
+        rec = recommend_turn(point.turn_margins, previous)
+        self._turn_side = (engine_out, rec.preferred)
         turn_status = Status(Validity.VALID, rec.reason) if rec.preferred is not TurnSide.NONE \
             else Status(Validity.DEGRADED, rec.reason)
         turn = TurnAdvice(stamp, turn_status, rec)

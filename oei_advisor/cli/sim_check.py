@@ -12,6 +12,8 @@ at that mass (no fuel to burn: best specific range, best endurance at this weigh
 perf factor its own filter settles at while the sim flies steady at the sim's best-range Mach
 for five time constants. A perf factor scales every fuel flow alike, so it moves no optimum.
 
+``--turns``: the turn study instead (:mod:`oei_advisor.cli.sim_turns`).
+
 Exit status: 0 when every target holds (optima within 2 %, trim within its bounds), 1 when
 one does not, 2 for bad arguments.
 """
@@ -26,6 +28,7 @@ import sys
 import numpy as np
 
 from oei_advisor.advisor.perf_factor import FuelSample, PerfFactorEstimator
+from oei_advisor.cli.sim_turns import print_turns, run_turns
 from oei_advisor.perf.atmosphere import FT_TO_M, NM_TO_M, isa
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.point import analyse_point
@@ -209,8 +212,19 @@ def main(argv: list[str] | None = None) -> int:
                          "(default 0)")
     ap.add_argument("--no-manual-rows", action="store_true",
                     help="skip flying the manual's rows")
+    ap.add_argument("--turns", action="store_true",
+                    help="instead: the turn study (steady turns flown on the sim against the "
+                         "turn advice, a grid and the slowest turns; see oei_advisor.cli."
+                         "sim_turns); the other options do not apply")
     ap.add_argument("--json", action="store_true", help="print the result as JSON")
     args = ap.parse_args(argv)
+    if args.turns:
+        result = run_turns()
+        if args.json:
+            print(json.dumps(result, indent=2))
+        else:
+            print_turns(result)
+        return 0 if result["passed"] else 1
     if not (0 <= args.alt_ft <= 30_000 and 40_000 <= args.mass_kg <= 63_000
             and 0.15 <= args.mach_min < args.mach_max <= 0.8 and 0.001 <= args.mach_step
             <= 0.1 and -40.0 <= args.isa_dev_k <= 40.0):

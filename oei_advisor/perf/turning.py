@@ -1,6 +1,7 @@
-"""Turning flight: sustained level turns (Eq. 39-49), the banked OEI lateral equilibrium and
-Vmca per side (§6.5) and the coordinated-turn controls (Eq. 50-53): the margins of a turn to
-each side. Which side to prefer is a decision, made in ``oei_advisor.advisor.turn_advice``."""
+"""Turning flight: sustained level turns (Eq. 39-49) and, one engine out, the margins of a
+steady level turn to each side (its controls from :mod:`oei_advisor.perf.turn_trim`, its
+slowest speed, its largest bank), with the straight-flight banked Vmca (§6.5.3) beside them.
+Which side to prefer is a decision, made in ``oei_advisor.advisor.turn_advice``."""
 
 from __future__ import annotations
 
@@ -11,11 +12,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from oei_advisor.aircraft.loader import Aerodynamics as AeroData
 from oei_advisor.perf.atmosphere import G0_MPS2, isa
 from oei_advisor.perf.envelope import vmca_from_excess
-from oei_advisor.perf.model import EngineOut, LevelFlight, PerformanceModel
-from oei_advisor.perf.solution import ConditionSolution, FlightCondition, PointState, solve
+from oei_advisor.perf.model import EngineOut, PerformanceModel
+from oei_advisor.perf.solution import ConditionSolution, FlightCondition, solve
+from oei_advisor.perf.turn_trim import TurnTrim, steady_turn
 
 MAX_BANK_SEARCH_RAD = np.radians(60.0)
 
@@ -83,112 +84,34 @@ def minimum_turn_radius(model: PerformanceModel, altitude_m: float, mass_kg: flo
     return float(r_min), float(n_r), float(v_r)                               # Eq. 46
 
 
-@dataclass(frozen=True)
-class TurnControls:
-    """Eq. 51 solution: the controls of a steady level coordinated turn at bank φ."""
-
-    bank_rad: np.ndarray
-    angle_of_attack_rad: np.ndarray
-    sideslip_rad: np.ndarray
-    aileron_rad: np.ndarray
-    elevator_rad: np.ndarray
-    rudder_rad: np.ndarray
-    yawing_moment_nm: np.ndarray     # thrust + windmilling moment balanced by the controls
-
-
-def coordinated_turn_controls(model: PerformanceModel, mach: float, altitude_m: float,
-                              mass_kg: float, engine_out: EngineOut,
-                              bank_rad: ArrayLike) -> TurnControls:
-    """Eq. 51: five equations (lift, side force, roll, pitch, yaw) in α, β, δa, δe, δr, with
-    the turn's rate terms (q̂ = Rgx sinφ tanφ, r̂ = Rgy sinφ; θ ≈ 0 so p̂ ≈ 0). At φ = 0 this is
-    Eq. 52, the straight-flight trim with zero bank. The rate derivatives are estimates (see the
-    aircraft YAML)."""
-    lf = model.level_flight(mach, altitude_m, mass_kg, engine_out, atm=isa(altitude_m))
-    return turn_controls(model, lf, engine_out, bank_rad)
-
-
-def turn_controls(model: PerformanceModel, lf: LevelFlight | PointState, engine_out: EngineOut,
-                  bank_rad: ArrayLike) -> TurnControls:
-    """Eq. 51 at the speed of ``lf`` (straight level flight there, scalars: a LevelFlight or
-    its :class:`~oei_advisor.perf.solution.PointState`), for each bank.
-
-    Every right-hand side of Eq. 51 is a combination, with coefficients that depend on the
-    speed and weight, of six functions of the bank alone: 1, n = 1/cos φ, sin φ tan φ (q̂),
-    sin φ (r̂), n sin φ (the CL-dependent Clr term) and n² (the turn's induced drag, which the
-    live engine meets: the yawing moment). So the solution for all banks is one product
-    (Eq. 51 inverse) x (5 x 6 coefficients) x (6 x banks basis)."""
-    a = model.aircraft.aero
-    phi = np.atleast_1d(np.asarray(bank_rad, dtype=float))
-    basis = _bank_basis(phi.tobytes()) if phi.size > 8 else _basis(phi)
-    mach = float(lf.mach)
-    q = float(lf.dynamic_pressure_pa)
-    v = float(lf.tas_mps)
-    s, b = model.wing_area_m2, model.span_m
-    c_bar = model.aircraft.geometry.wing.mean_aerodynamic_chord_m
-    cw = float(lf.weight_n) / (q * s)
-    r_gx = G0_MPS2 * c_bar / (2 * v * v)
-    r_gy = G0_MPS2 * b / (2 * v * v)
-    # live-engine thrust = turn drag: the 1 g drag plus K q S cw² (n² - 1)
-    induced = a.k_induced_clean * q * s * cw * cw
-    n_live = max(int(lf.operative_engines), 1)
-    wm = q * s * float(model.aero.windmilling_drag_coefficient(mach)) if engine_out is not \
-        EngineOut.NONE else 0.0
-    yaw_per_n = engine_out.dead_side_sign * model.engine_arm_m      # N per N of (live + wm)
-    yaw0 = yaw_per_n * ((float(lf.drag_n) - induced) / n_live + wm)
-    yaw2 = yaw_per_n * induced / n_live
-    qsb = q * s * b
-    #            1                      n    sinφ tanφ           sinφ                  n sinφ
-    coefficients = np.array([
-        [-a.cl0, cw, -a.cl_q_per_rad * r_gx, 0.0, 0.0, 0.0],
-        [0.0, 0.0, 0.0, -a.cy_r_per_rad * r_gy, 0.0, 0.0],
-        [0.0, 0.0, 0.0, -a.cl_r_per_rad_at_cl0 * r_gy, -a.cl_r_per_rad_per_cl * cw * r_gy, 0.0],
-        [-a.cm0, 0.0, -a.cm_q_per_rad * r_gx, 0.0, 0.0, 0.0],
-        [-yaw0 / qsb, 0.0, 0.0, -a.cn_r_per_rad * r_gy, 0.0, -yaw2 / qsb],
-    ])
-    x = (_turn_inverse(a) @ coefficients) @ basis
-    yaw = yaw0 + yaw2 * basis[5]
-    return TurnControls(phi, x[0], x[1], x[2], x[3], x[4], yaw)
-
-
-def _basis(phi: np.ndarray) -> np.ndarray:
-    """[1, n, sin φ tan φ, sin φ, n sin φ, n²] at each bank (rows)."""
-    n = 1.0 / np.cos(phi)
-    sin = np.sin(phi)
-    return np.stack([np.ones_like(phi), n, sin * np.tan(phi), sin, n * sin, n * n])
-
-
-@functools.lru_cache(maxsize=16)
-def _bank_basis(phi_bytes: bytes) -> np.ndarray:
-    """:func:`_basis` of a bank sweep, kept (the advisor asks for the same sweep each time)."""
-    out = _basis(np.frombuffer(phi_bytes, dtype=float))
-    out.setflags(write=False)
-    return out
-
-
-@functools.lru_cache(maxsize=8)
-def _turn_inverse(a: AeroData) -> np.ndarray:
-    """Inverse of the Eq. 51 matrix (constant: the aircraft's derivatives)."""
-    return np.linalg.inv(np.array([
-        [a.cl_alpha_per_rad, 0.0, 0.0, a.cl_delta_e_per_rad, 0.0],
-        [0.0, a.cy_beta_per_rad, a.cy_delta_a_per_rad, 0.0, a.cy_delta_r_per_rad],
-        [0.0, a.cl_beta_per_rad, a.cl_delta_a_per_rad, 0.0, a.cl_delta_r_per_rad],
-        [a.cm_alpha_per_rad, 0.0, 0.0, a.cm_delta_e_per_rad, 0.0],
-        [0.0, a.cn_beta_per_rad, a.cn_delta_a_per_rad, 0.0, a.cn_delta_r_per_rad],
-    ]))
+TURN_LIMITS = ("rudder", "aileron", "cl_max", "thrust")
 
 
 @dataclass(frozen=True)
 class SideMargins:
-    """What a turn to one side needs and leaves, at the configured bank."""
+    """A steady level turn to one side at the configured bank, at the present speed: what it
+    needs, what it leaves, and how slow it can be flown (:mod:`oei_advisor.perf.turn_trim`)."""
 
     side: TurnSide
     bank_rad: float                  # signed (+ right)
-    yawing_moment_to_balance_nm: float   # rudder's share, banked straight-flight equilibrium
-    rudder_rad: float                # coordinated turn at that bank (Eq. 51)
+    load_factor: float
+    turn_rate_radps: float
+    rudder_rad: float
     aileron_rad: float
-    min_control_tas_mps: float       # Vmca at that bank (§6.5.3)
-    max_bank_rad: float              # largest |bank| the controls allow at the present speed
-    rudder_margin_rad: float
+    sideslip_rad: float              # zero: the technique flown
+    yawing_moment_to_balance_nm: float   # thrust + windmilling moment in the turn
+    rudder_margin_rad: float         # limit - |rudder|
+    aileron_margin_rad: float
+    margin_fraction: float           # the tighter control's margin over its limit (1 = unused)
+    held: bool                       # controls within limits and CL within CLmax here
+    thrust_holds: bool               # the live engine(s) can hold the turn level here
+    turn_min_control_tas_mps: float  # where a control reaches its limit in the turn (NaN: none
+    #                                  does above the turn's stall)
+    turn_min_tas_mps: float          # the slowest the turn can be held level: that, the stall
+    #                                  in the turn, or the live engine's rating
+    turn_limit: str                  # what sets it: "rudder", "aileron", "cl_max" or "thrust"
+    max_bank_rad: float              # largest |bank| the turn can be held at the present speed
+    banked_vmca_tas_mps: float       # straight flight held at this bank (§6.5.3); not a turn
 
 
 @dataclass(frozen=True)
@@ -205,66 +128,95 @@ class TurnMargins:
 BANK_SWEEP_POINTS = 61
 
 
-def _side(sol: ConditionSolution, ctrl: TurnControls, within: np.ndarray, part: slice,
-          side: TurnSide, bank_mag: float, banked_rudder_rad: float, qsb: float
-          ) -> SideMargins:
-    """One side's margins from its ``part`` of the batched turn controls (the set bank first,
-    then the bank sweep); ``within``: every control inside its limit, per bank."""
-    model, c = sol.model, sol.condition
+def _excess(model: PerformanceModel, t: TurnTrim) -> dict[str, np.ndarray]:
+    """Per limit, demand over limit minus 1 (> 0 beyond it)."""
     lim = model.aircraft.limits
-    bank = (-1.0 if side is TurnSide.LEFT else 1.0) * bank_mag
-    sweep = slice(part.start + 1, part.stop)
-    ok = within[sweep]
-    max_bank = float(np.abs(ctrl.bank_rad[sweep][ok]).max()) if ok[0] else 0.0
-    ctrl_first = part.start
-    if c.engine_out is EngineOut.NONE:
-        vmca = float("nan")
-        yaw = 0.0
-    else:
-        row = 1 if side is TurnSide.LEFT else 2
-        vmca = vmca_from_excess(sol.control_mach, sol.control_excess[row],
-                                sol.speed_of_sound_mps)
-        # §6.5.1-6.5.2: the yawing moment the rudder must supply in banked straight flight
-        # (bank held, sideslip free, Eq. 20), = -Cnδr δr q S b
-        yaw = float(-model.aircraft.aero.cn_delta_r_per_rad * banked_rudder_rad * qsb)
-    rudder = float(ctrl.rudder_rad[ctrl_first])
-    return SideMargins(side, bank, yaw, rudder, float(ctrl.aileron_rad[ctrl_first]), vmca,
-                       max_bank, lim.rudder_rad - abs(rudder))
+    return {"rudder": np.abs(t.rudder_rad) / lim.rudder_rad - 1.0,
+            "aileron": np.abs(t.aileron_rad) / lim.aileron_rad - 1.0,
+            "cl_max": t.cl / model.aircraft.aero.cl_max_clean - 1.0,
+            "thrust": t.drag_n / (t.live_engines * t.thrust_available_n) - 1.0}
+
+
+def _lower_edge(grid: np.ndarray, excess: np.ndarray, mach: float, at_mach: float) -> float:
+    """The Mach below ``mach`` where ``excess`` (on ``grid``; ``at_mach`` at ``mach``) comes
+    back within its limit, slowing down from ``mach`` (linear between points). NaN when it
+    stays within it down to the grid's floor, or is beyond it at ``mach`` already."""
+    below = grid < mach
+    x = np.append(grid[below], mach)
+    e = np.append(excess[below], at_mach)
+    bad = e > 0
+    if not bad.any() or bad[-1]:
+        return float("nan")
+    last = int(np.flatnonzero(bad)[-1])
+    m0, m1, e0, e1 = x[last], x[last + 1], e[last], e[last + 1]
+    return float(m0 + (m1 - m0) * e0 / (e0 - e1))
+
+
+def _side(sol: ConditionSolution, side: TurnSide, bank_mag: float, mach: float,
+          banked_vmca_tas_mps: float) -> SideMargins:
+    """One side's turn at the present ``mach``, its slowest speed on the control grid and its
+    largest bank at ``mach``."""
+    model, c, atm = sol.model, sol.condition, sol.atm
+    sign = -1.0 if side is TurnSide.LEFT else 1.0
+    lim = model.aircraft.limits
+    sweep = sign * _bank_sweep(bank_mag)
+    here = steady_turn(model, mach, atm, c.mass_kg, c.engine_out, sweep)
+    ex_here = _excess(model, here)
+    within = (ex_here["rudder"] <= 0) & (ex_here["aileron"] <= 0) & (ex_here["cl_max"] <= 0)
+    grid = sol.control_mach
+    slow = steady_turn(model, grid, atm, c.mass_kg, c.engine_out, sign * bank_mag)
+    a = sol.speed_of_sound_mps
+    crossings = {k: _lower_edge(grid, e, mach, float(ex_here[k][0]))
+                 for k, e in _excess(model, slow).items()}
+    control_m = max((crossings[k] for k in ("rudder", "aileron")),
+                    key=lambda x: -np.inf if np.isnan(x) else x)
+    found = {k: x for k, x in crossings.items() if not np.isnan(x)}
+    if found.get("cl_max", -np.inf) >= control_m:
+        control_m = float("nan")          # the controls reach their limits only below the stall
+    limit = max(found, key=found.get) if found else ""
+    rudder, aileron = float(here.rudder_rad[0]), float(here.aileron_rad[0])
+    margins = (lim.rudder_rad - abs(rudder), lim.aileron_rad - abs(aileron))
+    ok = within[1:]
+    return SideMargins(
+        side=side, bank_rad=sign * bank_mag, load_factor=float(here.load_factor[0]),
+        turn_rate_radps=float(here.turn_rate_radps[0]), rudder_rad=rudder, aileron_rad=aileron,
+        sideslip_rad=0.0, yawing_moment_to_balance_nm=float(here.yawing_moment_nm[0]),
+        rudder_margin_rad=margins[0], aileron_margin_rad=margins[1],
+        margin_fraction=min(margins[0] / lim.rudder_rad, margins[1] / lim.aileron_rad),
+        held=bool(within[0]), thrust_holds=bool(here.thrust_holds[0]),
+        turn_min_control_tas_mps=control_m * a, turn_min_tas_mps=found.get(limit, np.nan) * a,
+        turn_limit=limit,
+        max_bank_rad=float(np.abs(here.bank_rad[1:][ok]).max()) if ok[0] else 0.0,
+        banked_vmca_tas_mps=banked_vmca_tas_mps)
 
 
 @functools.lru_cache(maxsize=16)
 def _bank_sweep(bank_mag: float) -> np.ndarray:
-    """[left: set bank, sweep 0..60°; right: the same], one batch for Eq. 51."""
-    sweep = np.linspace(0.0, MAX_BANK_SEARCH_RAD, BANK_SWEEP_POINTS)
-    one = np.concatenate([[bank_mag], sweep])
-    out = np.concatenate([-one, one])
+    """[the set bank, then 0..60°]: one batch for the turn at the present speed."""
+    out = np.concatenate([[bank_mag], np.linspace(0.0, MAX_BANK_SEARCH_RAD, BANK_SWEEP_POINTS)])
     out.setflags(write=False)
     return out
 
 
 def turn_margins_of(sol: ConditionSolution, mach: float) -> TurnMargins:
-    """Both sides' margins at the condition's turn bank and ``mach`` (§6.5): the yawing moment
-    to balance, the coordinated-turn controls (Eq. 51, both sides in one batch), Vmca at that
-    bank and the largest bank allowed, read off the solution."""
+    """Both sides' steady turns at the condition's turn bank and ``mach``; beside them the
+    straight-flight Vmca at that bank (§6.5.3), read off the solution."""
     c = sol.condition
     bank_mag = abs(c.turn_bank_rad)
-    lf = sol.point_at(mach)
-    banked = (0.0, 0.0) if c.engine_out is EngineOut.NONE else sol.banked_at(mach)
-    ctrl = turn_controls(sol.model, lf, c.engine_out, _bank_sweep(bank_mag))
-    n = BANK_SWEEP_POINTS + 1
-    qsb = float(lf.dynamic_pressure_pa) * sol.model.wing_area_m2 * sol.model.span_m
-    lim = sol.model.aircraft.limits
-    within = (np.abs(ctrl.rudder_rad) <= lim.rudder_rad) & \
-        (np.abs(ctrl.aileron_rad) <= lim.aileron_rad) & \
-        (np.abs(ctrl.elevator_rad) <= lim.elevator_rad)
-    left = _side(sol, ctrl, within, slice(0, n), TurnSide.LEFT, bank_mag, banked[0], qsb)
-    right = _side(sol, ctrl, within, slice(n, 2 * n), TurnSide.RIGHT, bank_mag, banked[1],
-                  qsb)
+    vmca = {TurnSide.LEFT: float("nan"), TurnSide.RIGHT: float("nan")}
+    if c.engine_out is not EngineOut.NONE:
+        for side, row in ((TurnSide.LEFT, 1), (TurnSide.RIGHT, 2)):
+            vmca[side] = vmca_from_excess(sol.control_mach, sol.control_excess[row],
+                                          sol.speed_of_sound_mps)
+    left = _side(sol, TurnSide.LEFT, bank_mag, mach, vmca[TurnSide.LEFT])
+    right = _side(sol, TurnSide.RIGHT, bank_mag, mach, vmca[TurnSide.RIGHT])
     return TurnMargins(c.engine_out, mach * sol.speed_of_sound_mps, bank_mag, left, right)
 
 
 def turn_margins(model: PerformanceModel, mach: float, altitude_m: float, mass_kg: float,
-                 engine_out: EngineOut, bank_rad: float = np.radians(20.0)) -> TurnMargins:
+                 engine_out: EngineOut, bank_rad: float = np.radians(20.0),
+                 delta_isa_k: float = 0.0) -> TurnMargins:
     """Both sides' margins at ``bank_rad`` (solve, then :func:`turn_margins_of`)."""
-    return turn_margins_of(solve(model, FlightCondition(altitude_m, mass_kg, engine_out,
-                                                        turn_bank_rad=abs(bank_rad))), mach)
+    return turn_margins_of(solve(model, FlightCondition(
+        altitude_m, mass_kg, engine_out, turn_bank_rad=abs(bank_rad),
+        delta_isa_k=delta_isa_k)), mach)

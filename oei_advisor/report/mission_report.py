@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from oei_advisor.advisor.core import Validity
+from oei_advisor.aircraft.loader import load_aircraft
 from oei_advisor.bag.completeness import completeness
 from oei_advisor.perf.cruise import Objective
 from oei_advisor.timebase import stamp_to_s
@@ -96,8 +97,9 @@ class MissionSummary:
     perf_factor_range_leg_change: float = float("nan")   # largest |change| after the switch
     advised_turn_side: str = ""
     advised_turn_reason: str = ""
-    advised_turn_criteria: str = ""   # both criteria per side, from that advisory
-    advised_turn_rudder_rad: dict[str, float] = field(default_factory=dict)   # Eq. 51, per side
+    advised_turn_criteria: str = ""   # the turn per side, from that advisory
+    advised_turn_rudder_rad: dict[str, float] = field(default_factory=dict)   # per side
+    advised_turn_margin: dict[str, float] = field(default_factory=dict)   # fraction, per side
     windows: list[Window] = field(default_factory=list)
     turns: list[TurnRecord] = field(default_factory=list)
     turn_verdict: str = ""
@@ -154,7 +156,7 @@ def analyse_mission(data: MissionData, bag_path: str | Path = "",
                        _windows(summary, first_turn, endurance_window_s)]
     summary.turns = _turns(data, clock, t_air, roll, turning)
     _turn_criteria(summary, data, clock)
-    summary.turn_verdict = _turn_verdict(summary)
+    summary.turn_verdict = _turn_verdict(summary, control_limits())
     summary.series = _series(data, clock, t_air, roll)
     return summary
 
@@ -211,7 +213,7 @@ def _advisory_figures(summary: MissionSummary, data: MissionData) -> None:
 
 
 def _turn_criteria(summary: MissionSummary, data: MissionData, ts: _Clock) -> None:
-    """Both criteria per side from the turn advisory in force when the first turn began (the
+    """Each side's steady turn from the turn advisory in force when the first turn began (the
     speed then is the turns' speed)."""
     usable = [t for t in data.turn if t.status.validity != INVALID and t.preferred_side in (0, 1)]
     if not usable:
@@ -220,12 +222,15 @@ def _turn_criteria(summary: MissionSummary, data: MissionData, ts: _Clock) -> No
     before = [t for t in usable if ts(t) <= start]
     last = before[-1] if before else usable[-1]
     summary.advised_turn_criteria = "; ".join(
-        f"{name}: Vmca at {math.degrees(abs(m.bank_rad)):.0f}° bank "
-        f"{m.min_control_tas_mps / KT:.0f} kt, coordinated-turn rudder "
-        f"{math.degrees(abs(m.rudder_rad)):.1f}°, aileron {math.degrees(abs(m.aileron_rad)):.1f}°"
+        f"{name}: {math.degrees(abs(m.bank_rad)):.0f}° turn rudder "
+        f"{math.degrees(abs(m.rudder_rad)):.1f}°, aileron {math.degrees(abs(m.aileron_rad)):.1f}°,"
+        f" margin {100 * m.margin_fraction:.0f} %, slowest {m.turn_min_tas_mps / KT:.0f} kt "
+        f"({m.turn_limit or '—'}); banked straight-flight Vmca {m.banked_vmca_tas_mps / KT:.0f} kt"
         for name, m in (("left", last.left), ("right", last.right)))
     summary.advised_turn_rudder_rad = {"LEFT": abs(last.left.rudder_rad),
                                        "RIGHT": abs(last.right.rudder_rad)}
+    summary.advised_turn_margin = {"LEFT": last.left.margin_fraction,
+                                   "RIGHT": last.right.margin_fraction}
 
 
 def _windows(summary: MissionSummary, first_turn: float,
@@ -369,32 +374,44 @@ def _turns(data: MissionData, ts: _Clock, t_air: np.ndarray, roll: np.ndarray,
     return records
 
 
-def _turn_verdict(summary: MissionSummary) -> str:
-    """The advised side (the thesis's banked-Vmca criterion) beside what the steady turns
-    needed (means at the set bank, not the peaks of rolling in and out)."""
+def control_limits() -> tuple[float, float]:
+    """(rudder, aileron) limits of the aircraft file, rad: what a flown margin is out of."""
+    lim = load_aircraft().limits
+    return lim.rudder_rad, lim.aileron_rad
+
+
+def flown_margin(turn: TurnRecord, rudder_limit_rad: float, aileron_limit_rad: float) -> float:
+    """The margin a flown turn left on its tighter control, as the advisory states its own:
+    min(1 - |rudder|/limit, 1 - |aileron|/limit), steady-turn means."""
+    return min(1.0 - abs(turn.mean_rudder_rad) / rudder_limit_rad,
+               1.0 - abs(turn.mean_aileron_rad) / aileron_limit_rad)
+
+
+def _turn_verdict(summary: MissionSummary, limits: tuple[float, float]) -> str:
+    """The advised side beside the side whose steady turn left the larger control margin (the
+    criterion the advice is decided on), with the advisory's own figures."""
     by_side = {t.side: t for t in summary.turns}
     if "LEFT" not in by_side or "RIGHT" not in by_side:
         return ""
     left, right = by_side["LEFT"], by_side["RIGHT"]
-    if not (math.isfinite(left.mean_rudder_rad) and math.isfinite(right.mean_rudder_rad)):
+    if not all(math.isfinite(x) for x in (left.mean_rudder_rad, right.mean_rudder_rad,
+                                          left.mean_aileron_rad, right.mean_aileron_rad)):
         return f"advised {summary.advised_turn_side or '?'}; no steady part in the turns"
-    easier = "LEFT" if abs(left.mean_rudder_rad) < abs(right.mean_rudder_rad) else "RIGHT"
-    harder = "RIGHT" if easier == "LEFT" else "LEFT"
+    flown = {side: flown_margin(t, *limits) for side, t in by_side.items()}
+    wider = "LEFT" if flown["LEFT"] > flown["RIGHT"] else "RIGHT"
+    other = "RIGHT" if wider == "LEFT" else "LEFT"
     advised = summary.advised_turn_side or "?"
-    figures = (f"in the steady turns the {easier} turn needed less rudder (mean "
-               f"{math.degrees(abs(by_side[easier].mean_rudder_rad)):.2f}° vs "
-               f"{math.degrees(abs(by_side[harder].mean_rudder_rad)):.2f}°)")
-    predicted = summary.advised_turn_rudder_rad
+    figures = (f"in the steady turns the {wider} turn left the larger margin "
+               f"({100 * flown[wider]:.1f} % vs {100 * flown[other]:.1f} %; rudder "
+               f"{math.degrees(abs(by_side[wider].mean_rudder_rad)):.2f}° vs "
+               f"{math.degrees(abs(by_side[other].mean_rudder_rad)):.2f}°)")
+    predicted = summary.advised_turn_margin
     if predicted:
-        same = (predicted["LEFT"] < predicted["RIGHT"]) == (easier == "LEFT")
-        figures += (f" ({'as' if same else 'unlike'} the advisory's coordinated-turn rudder: "
-                    f"{math.degrees(predicted['LEFT']):.1f}° left, "
-                    f"{math.degrees(predicted['RIGHT']):.1f}° right)")
-    if easier == advised:
-        return f"advised {advised} (banked Vmca, §6.5.3); {figures}: the two criteria agree"
-    return (f"advised {advised} (banked Vmca, §6.5.3); {figures}: the criteria differ, and the "
-            f"advice follows the minimum control speed at the bank, which a steady turn's "
-            f"rudder does not measure")
+        figures += (f"; the advisory's: {100 * predicted['LEFT']:.1f} % left, "
+                    f"{100 * predicted['RIGHT']:.1f} % right")
+    if wider == advised:
+        return f"advised {advised} (the larger control margin); {figures}: AGREE"
+    return f"advised {advised} (the larger control margin); {figures}: DISAGREE"
 
 
 def _series(data: MissionData, ts: _Clock, t_air: np.ndarray, roll: np.ndarray
@@ -438,7 +455,7 @@ def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
             ("objective switched to range at", f"{s.range_switch_s:.1f} s"),
             ("inputs recorded", s.input_completeness),
             ("advised turn side", s.advised_turn_side or "—"),
-            ("turn advice, both criteria", s.advised_turn_criteria or "—"),
+            ("turn advice per side", s.advised_turn_criteria or "—"),
             ("perf factor at the end", f"{s.perf_factor_final:.3f}"),
             ("invalid advisories", str(s.invalid_advisories))]
     for w in s.windows:

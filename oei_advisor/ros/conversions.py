@@ -184,16 +184,17 @@ def trim_to_msg(t: TrimAdvice, frame_id: str = "base_link") -> TrimAdvisory:
     return msg
 
 
+_SIDE_FIELDS = ("bank_rad", "load_factor", "turn_rate_radps", "rudder_rad", "aileron_rad",
+                "sideslip_rad", "yawing_moment_to_balance_nm", "rudder_margin_rad",
+                "aileron_margin_rad", "margin_fraction", "turn_min_control_tas_mps",
+                "turn_min_tas_mps", "max_bank_rad", "banked_vmca_tas_mps")
+
+
 def _side(m: SideMargins | None) -> TurnSideMargins:
     if m is None:
-        return TurnSideMargins(bank_rad=NAN, yawing_moment_to_balance_nm=NAN, rudder_rad=NAN,
-                               aileron_rad=NAN, min_control_tas_mps=NAN, max_bank_rad=NAN,
-                               rudder_margin_rad=NAN)
-    return TurnSideMargins(bank_rad=m.bank_rad,
-                           yawing_moment_to_balance_nm=m.yawing_moment_to_balance_nm,
-                           rudder_rad=m.rudder_rad, aileron_rad=m.aileron_rad,
-                           min_control_tas_mps=m.min_control_tas_mps,
-                           max_bank_rad=m.max_bank_rad, rudder_margin_rad=m.rudder_margin_rad)
+        return TurnSideMargins(**{k: NAN for k in _SIDE_FIELDS})
+    return TurnSideMargins(**{k: float(getattr(m, k)) for k in _SIDE_FIELDS}, held=m.held,
+                           thrust_holds=m.thrust_holds, turn_limit=m.turn_limit)
 
 
 def turn_to_msg(t: TurnAdvice, frame_id: str = "base_link") -> TurnAdvisory:

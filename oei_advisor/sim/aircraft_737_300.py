@@ -344,6 +344,17 @@ def build(jsbsim_root: str | Path, out_dir: str | Path,
         element.text = f" {value:.2f} "
         _comment(metrics, list(metrics).index(element),
                  f"{tag}: {note} (the coefficients here are on it); was {stock} ft")
+    # The aerodynamic reference point: JSBSim applies the aerodynamic forces there. The stock
+    # 737 puts it 64 in above the CG, so the rudder's side force rolled the aircraft a second
+    # time (the fin's height is already in Cl_dr = Cy_dr zv/b, about the CG): 0.25° of extra
+    # aileron in straight flight one engine out. Lowered to the CG's height (issue 22); x is
+    # kept (the stock pitching moments are about it).
+    rp = next(loc for loc in metrics.findall("location") if loc.get("name") == "AERORP")
+    rp_z = rp.find("z")
+    stock_z = rp_z.text.strip()
+    rp_z.text = f" {cg.find('z').text.strip()} "
+    _comment(rp, 0, f"z at the CG's height ({cg.find('z').text.strip()} in): the fin's height "
+                    f"is in Cl_dr already; was {stock_z} in")
     prop = fdm.find("propulsion")
     engine_y = []
     for engine in prop.findall("engine"):

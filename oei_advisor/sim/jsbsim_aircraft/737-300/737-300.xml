@@ -33,9 +33,10 @@
     <vtailarea unit="FT2"> 297.00 </vtailarea>
     <vtailarm unit="FT">    44.50 </vtailarm>
     <location name="AERORP" unit="IN">
+      <!-- oei_advisor: z at the CG's height (-40 in): the fin's height is in Cl_dr already; was 24 in -->
       <x> 625 </x>
       <y>   0 </y>
-      <z>  24 </z>
+      <z> -40 </z>
     </location>
     <location name="EYEPOINT" unit="IN">
       <x>  80 </x>
