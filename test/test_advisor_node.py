@@ -96,7 +96,8 @@ def test_publishes_valid_advisories_stamped_with_inputs(rig: Rig) -> None:
     assert s.objective == SpeedAdvisory.OBJECTIVE_ENDURANCE
     assert s.target_mach == pytest.approx(s.best_endurance_mach)
     assert rig.h.spin_until(lambda: bool(rig.turn) and bool(rig.trim), 5.0)
-    assert rig.turn[-1].preferred_side == TurnAdvisory.SIDE_LEFT
+    assert rig.turn[-1].preferred_side == TurnAdvisory.SIDE_RIGHT    # toward the dead engine
+    assert rig.turn[-1].left.sideslip_rad == 0.0 and rig.turn[-1].right.held
     assert rig.trim[-1].present.rudder_rad > 0
     assert rig.h.spin_until(lambda: any(
         st.name == "oei_advisor: engines" and "engine out: right" in st.message

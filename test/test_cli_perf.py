@@ -19,7 +19,7 @@ def test_console_script_installed() -> None:
     out = subprocess.run([str(exe if exe.exists() else "oei-perf"), "point", "--alt-ft", "10000",
                           "--mass-kg", "60000", "--engine-out", "right"],
                          capture_output=True, text=True, timeout=120, check=True).stdout
-    assert "Vmca" in out and "preferred turn" in out and "LEFT" in out
+    assert "Vmca" in out and "preferred turn" in out and "RIGHT" in out
 
 
 def test_point_json(capsys: pytest.CaptureFixture[str]) -> None:
@@ -31,7 +31,7 @@ def test_point_json(capsys: pytest.CaptureFixture[str]) -> None:
         assert key in data
     assert data["altitude_m"] == pytest.approx(3048.0)
     assert data["best_endurance"]["tas_mps"] < data["best_range"]["tas_mps"]
-    assert data["turn"]["preferred_side"] == "left"
+    assert data["turn"]["preferred_side"] == "right"     # toward the dead engine (issue 22)
     assert set(data["trim"]) >= {"rudder_rad", "aileron_rad", "elevator_rad", "bank_rad",
                                  "angle_of_attack_rad", "trim_drag_fraction"}
 

@@ -207,14 +207,12 @@ def test_trim_and_turn_match_the_old_core(variant: str) -> None:
                 # the old 4-pass iteration: 0.2 % where the trim drag is below 50 %
                 assert _rel(getattr(p.trim, key), old, floor) <= REL, (key, where)
         for side in ("left", "right"):
+            # the straight-flight banked Vmca (§6.5.3) is the old core's; the turn's own
+            # controls are issue 22's physics, held to the simulator in test_sim_turns
             got = getattr(p.turn_margins, side)
             old = row["turn"][side]
-            for key in ("rudder_rad", "aileron_rad"):
-                assert _rel(getattr(got, key), old[key], 1e-3) <= REL, (key, side, where)
             if old["min_control_tas_mps"] is not None:
-                assert _rel(got.min_control_tas_mps, old["min_control_tas_mps"], 1e-9) <= REL
-            # the largest bank: a 1° grid in both cores
-            assert abs(got.max_bank_rad - old["max_bank_rad"]) <= math.radians(1.0) + 1e-9
+                assert _rel(got.banked_vmca_tas_mps, old["min_control_tas_mps"], 1e-9) <= REL
 
 
 def test_drift_down_speed_is_nearer_the_truth_than_the_old_grid() -> None:

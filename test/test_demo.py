@@ -152,8 +152,9 @@ def test_summary_agrees_with_an_independent_analysis_of_its_bag(demo_out: Path) 
     ctl = by_topic["/sim/control_surfaces"]
     t_ctl = np.array([_t(c.header.stamp) - origin for c in ctl])
     rudder = np.array([c.rudder_rad for c in ctl])
+    aileron = np.array([c.aileron_rad for c in ctl])
     roll = np.array([a.roll_rad for a in air])
-    means = {}
+    means, margins = {}, {}
     for turn in s.turns:
         seg = (t_air >= turn.start_s) & (t_air < turn.end_s)
         bank = np.abs(roll[seg])
@@ -161,6 +162,13 @@ def test_summary_agrees_with_an_independent_analysis_of_its_bag(demo_out: Path) 
         pick = np.isin(np.round(t_ctl, 3), np.round(steady_t, 3))
         means[turn.side] = float(np.mean(np.abs(rudder[pick])))
         assert abs(turn.mean_rudder_rad) == pytest.approx(means[turn.side], abs=np.radians(0.05))
+        # the margin on the tighter control, out of the aircraft file's limits (15°, 25°)
+        margins[turn.side] = min(1 - means[turn.side] / np.radians(15.0),
+                                 1 - abs(float(np.mean(aileron[pick]))) / np.radians(25.0))
     assert set(means) == {"LEFT", "RIGHT"}
-    easier = min(means, key=means.get)
-    assert f"the {easier} turn needed less rudder" in s.turn_verdict
+    wider = max(margins, key=margins.get)
+    assert f"the {wider} turn left the larger margin" in s.turn_verdict
+    # the verdict is the advised side against that one: the demo's right engine is out, and
+    # the turn toward it needs less rudder; the advice says so
+    assert s.advised_turn_side == wider == "RIGHT"
+    assert s.turn_verdict.endswith(": AGREE")

@@ -72,7 +72,8 @@ def test_evaluate_equals_oei_perf_point(node, headwind):
     assert s.headwind_mps == pytest.approx(headwind)
     # at the advised speed: the trim there, the turn there
     assert resp.trim.present.mach == pytest.approx(s.target_mach, rel=1e-3)
-    assert resp.turn.preferred_side == resp.turn.SIDE_LEFT
+    assert resp.turn.preferred_side == resp.turn.SIDE_RIGHT     # toward the dead engine
+    assert resp.turn.right.held and resp.turn.right.turn_limit in ("thrust", "cl_max")
 
 
 def test_evaluate_applies_the_same_validity_rules(node):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from oei_advisor.advisor.turn_advice import preferred_turn
-from oei_advisor.perf.atmosphere import FT_TO_M
+from oei_advisor.perf.atmosphere import FT_TO_M, isa
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.trim import (
     aileron_for_zero_roll_rad,
@@ -19,7 +19,6 @@ from oei_advisor.perf.trim import (
     max_sideslip_rad,
     rudder_for_sideslip_rad,
 )
-from oei_advisor.perf.atmosphere import isa
 from oei_advisor.perf.turn_trim import steady_turn
 from oei_advisor.perf.turning import TurnSide
 

@@ -137,3 +137,27 @@ def test_ten_minutes_of_noisy_steady_input_never_flip_the_side() -> None:
         rec = adv.compute(t + 0.01).turn.recommendation
         sides.add(rec.preferred)
     assert sides == {TurnSide.RIGHT}
+
+
+def test_the_demo_summarys_turn_verdict_can_fail() -> None:
+    """The mission report judges the flown turns on the advice's criterion; a planted fault
+    (the advised side swapped) turns AGREE into DISAGREE."""
+    from oei_advisor.report.mission_report import (
+        MissionSummary,
+        TurnRecord,
+        control_limits,
+        turn_verdict,
+    )
+
+    def record(side: str, rudder_deg: float, aileron_deg: float) -> TurnRecord:
+        return TurnRecord(side, 0.0, 60.0, 40.0, math.radians(20.0), math.radians(rudder_deg),
+                          math.radians(aileron_deg), 0.1, 0.05, 0.0)
+
+    s = MissionSummary(duration_s=100.0, advised_turn_side="RIGHT",
+                       turns=[record("LEFT", 4.45, -0.70), record("RIGHT", 3.67, -0.78)])
+    assert turn_verdict(s, control_limits()).endswith(": AGREE")
+    assert turn_verdict(replace(s, advised_turn_side="LEFT"), control_limits()).endswith(
+        ": DISAGREE")
+    # the aileron counts when it is the tighter control
+    tight = replace(s, turns=[record("LEFT", 4.45, -0.70), record("RIGHT", 3.67, -22.0)])
+    assert turn_verdict(tight, control_limits()).endswith(": DISAGREE")

@@ -62,9 +62,10 @@ def snapshot(variant: str) -> list[dict]:
                             "rudder_rad", "aileron_rad", "elevator_rad", "bank_rad",
                             "angle_of_attack_rad", "sideslip_rad", "drag_n",
                             "fuel_flow_kgps")},
-                    "turn": {side: {k: _f(getattr(getattr(p.turn_margins, side), k)) for k in (
-                        "rudder_rad", "aileron_rad", "min_control_tas_mps", "max_bank_rad",
-                        "yawing_moment_to_balance_nm")} for side in ("left", "right")},
+                    # the straight-flight banked Vmca (the old core's "min_control_tas_mps");
+                    # the turn's own controls are issue 22's, held to the sim instead
+                    "turn": {side: {"min_control_tas_mps": _f(getattr(
+                        p.turn_margins, side).banked_vmca_tas_mps)} for side in ("left", "right")},
                     "level_flight": {
                         "mach": list(LEVEL_MACH),
                         **{k: [_f(v) for v in getattr(lf, k)] for k in (

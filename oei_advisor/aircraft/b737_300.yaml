@@ -88,7 +88,11 @@ aerodynamics:
   cy_delta_r_per_deg: 0.003054
   cl_delta_r_per_deg: 0.0025
   cn_delta_r_per_deg: -0.0044
-  # Rate derivatives for the coordinated-turn controls (Eq. 51-53). The thesis omits them.
+  # Rate derivatives for the steady turn's controls (oei_advisor/perf/turn_trim.py; the thesis's
+  # Eq. 51-53 need them and give none). Stability axes, per rad of p b/2V, r b/2V, q c/2V; the
+  # turn rotates them into body axes at its α (Etkin & Reid §4.5). Independent of the sim: its
+  # JSBSim 737 (Aeromatic) carries Cnr -0.35, Clr 0.09, Clp -0.40, no Cnp/Cyr (body axes); the
+  # turns flown on it agree with the model's to 3 % in rudder (README, "Turn advice").
   # Estimated with the DATCOM/Roskam strip and tail-arm methods (Roskam, Airplane Flight
   # Dynamics Part I, ch. 4; Etkin & Reid ch. 5), from the Table 2-4 geometry:
   #   Cnr ≈ -2 ηv (lv/b)^2 (Sv/S) CLαv  with lv ≈ 15.5 m (CG to fin a.c., three-view),

@@ -164,10 +164,14 @@ def _side(sol: ConditionSolution, side: TurnSide, bank_mag: float, mach: float,
     ex_here = _excess(model, here)
     within = (ex_here["rudder"] <= 0) & (ex_here["aileron"] <= 0) & (ex_here["cl_max"] <= 0)
     grid = sol.control_mach
-    slow = steady_turn(model, grid, atm, c.mass_kg, c.engine_out, sign * bank_mag)
+    memo = sol.memo("turn_on_grid")              # the condition's, whatever the present speed
+    key = (side, bank_mag)
+    if key not in memo:
+        memo[key] = _excess(model, steady_turn(model, grid, atm, c.mass_kg, c.engine_out,
+                                               sign * bank_mag))
     a = sol.speed_of_sound_mps
     crossings = {k: _lower_edge(grid, e, mach, float(ex_here[k][0]))
-                 for k, e in _excess(model, slow).items()}
+                 for k, e in memo[key].items()}
     control_m = max((crossings[k] for k in ("rudder", "aileron")),
                     key=lambda x: -np.inf if np.isnan(x) else x)
     found = {k: x for k, x in crossings.items() if not np.isnan(x)}

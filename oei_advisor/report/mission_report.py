@@ -156,7 +156,7 @@ def analyse_mission(data: MissionData, bag_path: str | Path = "",
                        _windows(summary, first_turn, endurance_window_s)]
     summary.turns = _turns(data, clock, t_air, roll, turning)
     _turn_criteria(summary, data, clock)
-    summary.turn_verdict = _turn_verdict(summary, control_limits())
+    summary.turn_verdict = turn_verdict(summary, control_limits())
     summary.series = _series(data, clock, t_air, roll)
     return summary
 
@@ -387,7 +387,7 @@ def flown_margin(turn: TurnRecord, rudder_limit_rad: float, aileron_limit_rad: f
                1.0 - abs(turn.mean_aileron_rad) / aileron_limit_rad)
 
 
-def _turn_verdict(summary: MissionSummary, limits: tuple[float, float]) -> str:
+def turn_verdict(summary: MissionSummary, limits: tuple[float, float]) -> str:
     """The advised side beside the side whose steady turn left the larger control margin (the
     criterion the advice is decided on), with the advisory's own figures."""
     by_side = {t.side: t for t in summary.turns}
