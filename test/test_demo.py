@@ -82,9 +82,9 @@ def test_range_leg_acceleration_does_not_move_the_perf_factor(demo_out: Path) ->
     assert s.perf_factor_range_leg_change <= 0.02
 
 
-def test_turn_side_left_and_speed_converged(demo_out: Path) -> None:
+def test_turn_side_and_speed_converged(demo_out: Path) -> None:
     s = analyse(demo_out / "mission_bag")
-    assert s.advised_turn_side == "LEFT"
+    assert s.advised_turn_side == "RIGHT"     # toward the dead engine (issue 22)
     leg = s.windows[0]
     assert leg.name == "endurance leg" and leg.settled
     assert abs(leg.flown_tas_mps - leg.advised_tas_mps) / KT <= 5.0

@@ -51,7 +51,7 @@ def test_report_for_a_foreign_bag(tmp_path: Path) -> None:
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     page = (out / "report.md").read_text()
-    assert "advised turn side | LEFT" in page          # advisories computed offline
+    assert "advised turn side | RIGHT" in page          # advisories computed offline
     assert "first sample" in page                      # no scenario origin in this bag
     for png in ("speed.png", "controls.png"):
         assert (out / png).read_bytes()[:4] == b"\x89PNG"
@@ -108,7 +108,7 @@ def test_a_bag_with_an_older_message_definition_replays_and_reports(tmp_path: Pa
     proc = subprocess.run([str(VENV_BIN / "oei-report"), str(bag_dir), "-o", str(out)],
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
-    assert "advised turn side | LEFT" in (out / "report.md").read_text()
+    assert "advised turn side | RIGHT" in (out / "report.md").read_text()
 
 
 def _tampered_copy(bag_dir: Path, changes: dict[int, float]) -> None:
