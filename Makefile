@@ -18,7 +18,7 @@ export PYTHONDONTWRITEBYTECODE := 1
 
 MSG_SOURCES := $(wildcard msg_defs/msg/*.msg msg_defs/srv/*.srv) msg_defs/CMakeLists.txt msg_defs/package.xml
 
-.PHONY: all setup test demo lint perf-tables bags bench clean distclean
+.PHONY: all setup test demo lint perf-tables bags bench mutants clean distclean
 
 all: setup
 
@@ -62,6 +62,9 @@ bags: setup
 
 bench: setup
 	$(PY) tools/bench.py $(BENCH_ARGS)
+
+mutants: setup
+	$(PY) tools/mutants.py $(MUTANTS_ARGS)
 
 perf-tables: setup
 	$(VENV)/bin/oei-perf tables

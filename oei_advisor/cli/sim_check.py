@@ -91,14 +91,16 @@ def settle_perf_factor(flight: SteadyFlight, model: PerformanceModel, altitude_m
 
 
 def run_check(altitude_ft: float, mass_kg: float, engine_out: str,
-              mach_grid: np.ndarray, manual: bool = True, isa_dev_k: float = 0.0) -> dict:
+              mach_grid: np.ndarray, manual: bool = True, isa_dev_k: float = 0.0,
+              sim_source: str | None = None) -> dict:
     """The sim's own optima and trim against the advisory's, on a day ``isa_dev_k`` from ISA
     (JSBSim's atmosphere and the model both at that deviation; the model at the pressure
-    altitude the sim flew, which a temperature bias moves off the geometric one)."""
+    altitude the sim flew, which a temperature bias moves off the geometric one).
+    ``sim_source``: another 737-300 aircraft directory to fly (default: the shipped one)."""
     idx = ENGINE_INDEX[engine_out]
     eo = EngineOut.LEFT if engine_out == "left" else EngineOut.RIGHT
     model = PerformanceModel(variant="corrected")
-    flight = SteadyFlight(isa_deviation_k=isa_dev_k)
+    flight = SteadyFlight(isa_deviation_k=isa_dev_k, source=sim_source)
     points = [(float(m), flight.point(altitude_ft * FT_TO_M, float(m), mass_kg, idx))
               for m in mach_grid]
     flown = [(m, p) for m, p in points if p is not None and p.steady]
