@@ -52,6 +52,17 @@ def test_future_stamps_are_invalid(ahead_s: float) -> None:
     assert "ahead of the advisor's clock" in a.speed.status.reason
 
 
+def test_a_stamp_ahead_at_arrival_stays_invalid_once_the_clock_nears_it() -> None:
+    """Rule S2 at arrival: a sample stamped 1.5 s ahead of the clock when it came (tolerance
+    1 s) is a bad clock, even when the advisory is computed 0.55 s later, when it is only 0.95 s
+    ahead and not stale (the rule at use alone would pass it)."""
+    adv = settled()
+    fed(adv, T0 + 1.55, received=T0 + 0.05)
+    a = adv.compute(T0 + 0.6)
+    assert a.speed.status.validity is Validity.INVALID
+    assert "ahead of the advisor's clock" in a.speed.status.reason
+
+
 def test_silence_after_a_future_stamp_stays_invalid() -> None:
     """A future-stamped input, then 3 s of silence: every advisory in the silence INVALID."""
     adv = settled()
@@ -211,6 +222,8 @@ def test_impossible_engine_states_are_invalid(case: str) -> None:
     ({}, {"mass": 40_000.0, "fuel": 14_000.0}, "does not fit gross mass"),
     ({"mach": 1e-6}, {}, "below half the stall speed"),               # was VALID
     ({"mach": 0.1}, {}, "below half the stall speed"),
+    ({"mach": 1.5}, {}, "is outside (0, 0.95]"),                     # rule A1
+    ({"mach": -0.3}, {}, "is outside (0, 0.95]"),
     ({"roll_rad": 1e300}, {}, "roll"),
     ({"roll_rad": -1e300}, {}, "roll"),
     ({"vertical_speed_mps": 1e300}, {}, "vertical speed"),

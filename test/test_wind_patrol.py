@@ -173,6 +173,7 @@ def test_a_wind_stamped_in_the_future_is_ignored():
 
 @pytest.mark.parametrize("change,needle", [
     ({"reserve_fuel_kg": 20_000.0}, "reserve must be within"),
+    ({"fuel_mass_kg": 20_000.0}, "above the tank capacity"),          # capacity 14,410 kg
     ({"distance_to_station_m": -1.0}, "negative"),
     ({"station_pressure_altitude_m": 1e300}, "outside the model's range"),
     ({"gross_mass_kg": 1e300}, "outside empty"),

@@ -110,8 +110,8 @@
 
 - id: reserve-not-kept
   file: oei_advisor/aircraft/loader.py
-  find: "        return self.reserve_fuel_fraction * self.fuel_capacity_kg"
-  replace: "        return 0.0 * self.fuel_capacity_kg"
+  find: "    return f * mass.fuel_capacity_kg"
+  replace: "    return 0.0 * mass.fuel_capacity_kg"
   tests: [test/test_envelope_limits.py::test_reserve_is_one_fixed_mass, test/test_wind_patrol.py]
   why: the reserve is never planned to be burnt
 
@@ -159,23 +159,23 @@
 
 - id: s2-future-stamp-accepted
   file: oei_advisor/advisor/input_checks.py
-  find: "            stamp_s - reference_s > future_tolerance_s:"
-  replace: "            stamp_s - reference_s > 1e12:"
-  tests: [test/test_advisor_validity.py]
-  why: rule S2, a sample from the future is a bad clock
+  find: "    if stamp_s - now_s > future_tolerance_s:"
+  replace: "    if stamp_s - now_s > 1e12:"
+  tests: [test/test_advisor_validity.py::test_a_stamp_ahead_at_arrival_stays_invalid_once_the_clock_nears_it, test/test_advisor_validity.py::test_future_stamps_are_invalid]
+  why: rule S2, a sample from the future is a bad clock (judged when it arrives)
 
 - id: s4-stale-accepted
   file: oei_advisor/advisor/input_checks.py
   find: "    if age > timeout_s:"
   replace: "    if age > 1e12:"
-  tests: [test/test_advisor_validity.py, test/test_engine_and_stamp_rules.py]
+  tests: [test/test_advisor_core.py::test_stale_inputs]
   why: rule S4, stale input is not advice
 
 - id: a1-mach-range-not-checked
   file: oei_advisor/advisor/input_checks.py
   find: "    if not MACH_RANGE[0] < air.mach <= MACH_RANGE[1]:"
   replace: "    if False:"
-  tests: [test/test_advisor_validity.py]
+  tests: [test/test_advisor_validity.py::test_impossible_air_data_and_masses_are_invalid]
   why: rule A1, a Mach outside the model's range
 
 - id: e1-below-empty-accepted
@@ -189,7 +189,7 @@
   file: oei_advisor/advisor/patrol.py
   find: "    if r.fuel_mass_kg > m.fuel_capacity_kg:"
   replace: "    if False:"
-  tests: [test/test_wind_patrol.py]
+  tests: [test/test_wind_patrol.py::test_patrol_refuses_impossible_requests]
   why: no plan on more fuel than the tanks hold
 
 - id: spool-down-forever

@@ -274,7 +274,7 @@ class Advisor:
                 received_s: float | None) -> bool:
         """Store the sample with its stamp verdict; True when the stamp is good (S1-S4)."""
         tol = self.config.future_stamp_tolerance_s
-        problem = check_stamp(topic, sample.stamp_s, received_s, slot.last_good_stamp_s, tol)
+        problem = check_stamp(topic, sample.stamp_s, received_s, slot.last_good_stamp_s)
         if not problem and received_s is not None:
             problem = check_age(topic, sample.stamp_s, received_s, received_s,
                                 self.config.staleness_timeout_s, tol)

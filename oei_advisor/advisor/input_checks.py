@@ -78,17 +78,13 @@ WIND_TIMEOUT_S = 10.0      # an FMS wind estimate updates at about 1 Hz; older i
 
 
 def check_stamp(topic: str, stamp_s: float, reference_s: float | None,
-                last_good_stamp_s: float | None,
-                future_tolerance_s: float = DEFAULT_FUTURE_TOLERANCE_S) -> str:
-    """Rules S1-S3 for one sample, ``reference_s`` being the advisor's clock when it arrived
-    (None: unknown, as in an offline replay). Returns the problem in words, or ""."""
+                last_good_stamp_s: float | None) -> str:
+    """Rules S1 and S3 for one sample, ``reference_s`` being the advisor's clock when it
+    arrived (None: unknown, as in an offline replay). Returns the problem in words, or "".
+    S2 and S4 at arrival are :func:`check_age` at the arrival time (one rule, one place)."""
     if not math.isfinite(stamp_s) or stamp_s < 0:
         return (f"{topic}: stamp is {stamp_s} (not a time: not finite, negative, or a "
                 f"nanosec of 10^9 or more)")
-    if reference_s is not None and math.isfinite(reference_s) and \
-            stamp_s - reference_s > future_tolerance_s:
-        return (f"{topic}: stamped {stamp_s - reference_s:.3g} s ahead of the advisor's clock "
-                f"(tolerance {future_tolerance_s:g} s): a bad clock or a bad publisher")
     if last_good_stamp_s is not None and stamp_s < last_good_stamp_s:
         # a last good stamp still ahead of the clock (accepted within the tolerance) does not
         # lock out the samples stamped by the clock after it: they supersede it (one stamp
@@ -109,7 +105,7 @@ def check_age(topic: str, stamp_s: float, received_s: float | None, now_s: float
         return ""                                     # reported by check_stamp
     if stamp_s - now_s > future_tolerance_s:
         return (f"{topic}: stamped {stamp_s - now_s:.3g} s ahead of the advisor's clock "
-                f"(tolerance {future_tolerance_s:g} s)")
+                f"(tolerance {future_tolerance_s:g} s): a bad clock or a bad publisher")
     age = now_s - stamp_s
     if received_s is not None and math.isfinite(received_s):
         age = max(age, now_s - received_s)

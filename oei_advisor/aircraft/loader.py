@@ -81,11 +81,6 @@ class MassData:
     operating_empty_kg: float = _r(500.0, 500_000.0)
     reserve_fuel_fraction: float = _r(0.0, 0.5)      # of the tank capacity (a fixed mass)
 
-    @property
-    def reserve_fuel_kg(self) -> float:
-        """The reserve as a mass: ``reserve_fuel_fraction`` of the tank capacity."""
-        return self.reserve_fuel_fraction * self.fuel_capacity_kg
-
 
 def reserve_fuel_kg(mass: MassData, fraction: float | None = None) -> float:
     """The one definition of the reserve: a fraction (default the aircraft file's) of the
