@@ -28,6 +28,7 @@ def demo_out(tmp_path_factory: pytest.TempPathFactory) -> Path:
         capture_output=True, text=True, timeout=180)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     assert "Summary" in proc.stdout
+    (out / "stdout.txt").write_text(proc.stdout)
     return out
 
 
@@ -172,3 +173,19 @@ def test_summary_agrees_with_an_independent_analysis_of_its_bag(demo_out: Path) 
     # the turn toward it needs less rudder; the advice says so
     assert s.advised_turn_side == wider == "RIGHT"
     assert s.turn_verdict.endswith(": AGREE")
+
+
+def test_the_demo_says_whether_it_kept_up(demo_out: Path) -> None:
+    """Issue 23 item 6: the summary's first line says the rate reached against the rate asked
+    and what the recorder lost; a run that fell behind says FELL BEHIND."""
+    from oei_advisor.cli.demo import pace_line
+
+    assert pace_line(11.5, 12.0, 0).startswith("kept up: 11.5x of 12x reached")
+    assert pace_line(4.8, 12.0, 0).startswith("FELL BEHIND: 4.8x of 12x")
+    assert pace_line(12.0, 12.0, 1411).startswith("FELL BEHIND") and "lost 1411" in \
+        pace_line(12.0, 12.0, 1411)
+    first = (demo_out / "stdout.txt").read_text().splitlines()
+    line = next(x for x in first if x.startswith(("kept up", "FELL BEHIND")))
+    s = analyse(demo_out / "mission_bag")
+    if line.startswith("kept up"):
+        assert s.recorder_lost == 0 and "no input lost" in line

@@ -212,3 +212,10 @@
   replace: "    rp_z.text = f\" {stock_z} \""
   tests: [test/test_sim_737_300.py]
   why: the shipped sim aircraft is what the builder makes (its reference point at the CG's height)
+
+- id: replay-ignores-decision-record
+  file: oei_advisor/ros/replay.py
+  find: "        if index == end - 1 and named_received_s > 0:"
+  replace: "        if False:"
+  tests: [test/test_replay_under_load.py::test_the_decision_record_not_the_recorders_clock_judges_the_stamps]
+  why: replay judges stamps at the arrival times the node recorded, not the recorder's clock

@@ -4,8 +4,8 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 224899999857
   starting_time:
-    nanoseconds_since_epoch: 1797548312192514896
-  message_count: 14158
+    nanoseconds_since_epoch: 1797550867740576982
+  message_count: 14157
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 201
+    message_count: 200
   - topic_metadata:
       name: /air_data
       type: oei_advisor_msgs/msg/AirData
@@ -190,13 +190,13 @@ rosbag2_bagfile_information:
   files:
   - path: bad_data_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797548312192514896
+      nanoseconds_since_epoch: 1797550867740576982
     duration:
       nanoseconds: 224899999857
-    message_count: 14158
+    message_count: 14157
   custom_data:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '5'
+    dropped_before_clock: '12'
   ros_distro: jazzy

@@ -4,7 +4,7 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 239899999857
   starting_time:
-    nanoseconds_since_epoch: 1797548109820631266
+    nanoseconds_since_epoch: 1797550666780475140
   message_count: 15463
   topics_with_message_count:
   - topic_metadata:
@@ -190,7 +190,7 @@ rosbag2_bagfile_information:
   files:
   - path: driftdown_20kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797548109820631266
+      nanoseconds_since_epoch: 1797550666780475140
     duration:
       nanoseconds: 239899999857
     message_count: 15463
@@ -198,5 +198,5 @@ rosbag2_bagfile_information:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '8'
+    dropped_before_clock: '5'
   ros_distro: jazzy

@@ -11,6 +11,10 @@ std_msgs/Header header            # stamp = stamp of the inputs used
 builtin_interfaces/Time computed_at   # the advisor's clock when it computed this advisory
 builtin_interfaces/Time air_data_stamp      # stamp of the air_data sample used (0: none)
 builtin_interfaces/Time engine_state_stamp  # stamp of the engine_state sample used (0: none)
+# the decision record: the advisor's clock when each of those samples arrived (0: unknown),
+# so that a replay judges their stamps and ages as the live node did, at any load
+builtin_interfaces/Time air_data_received_at
+builtin_interfaces/Time engine_state_received_at
 AdvisoryStatus status
 
 uint8 objective
@@ -76,3 +80,4 @@ float64 best_glide_tas_mps            # both engines out only: speed of best lif
 float64 headwind_mps                  # the headwind component best range used (+ against); NaN:
                                       # still air (no wind input, or not usable: status says)
 builtin_interfaces/Time wind_stamp    # stamp of the wind sample used (0: none)
+builtin_interfaces/Time wind_received_at   # the advisor's clock when it arrived (0: unknown)

@@ -123,6 +123,7 @@ class SpeedAdvice:
     best_glide_tas_mps: float = float("nan")
     headwind_mps: float = float("nan")           # the headwind best range used (NaN: still air)
     wind_stamp_s: float = float("nan")           # the wind sample it came from (NaN: none)
+    wind_received_s: float = float("nan")        # the advisor's clock when it arrived
     delta_isa_k: float = float("nan")            # the day's ISA deviation every figure used
     absolute_ceiling_m: float = float("nan")     # thrust = drag, no residual climb
     ceiling_residual_climb_mps: float = float("nan")   # the climb ceiling_m leaves
@@ -162,6 +163,9 @@ class Advisories:
     engine_out: EngineOut | None
     air_data_stamp_s: float = float("nan")        # the inputs used (NaN: none)
     engine_state_stamp_s: float = float("nan")
+    # the decision record: the advisor's clock when each arrived (NaN: unknown), for replay
+    air_data_received_s: float = float("nan")
+    engine_state_received_s: float = float("nan")
 
 
 @dataclass
@@ -402,11 +406,18 @@ class Advisor:
             reason = f"advisor core failed: {type(exc).__name__}: {exc}"
             return self._invalid(now_s, stamp, reason, (), (), None)
 
-    def _input_stamps(self) -> tuple[float, float]:
-        """The stamps of the two inputs an advisory is computed from (NaN: none)."""
+    def _input_stamps(self) -> tuple[float, float, float, float]:
+        """The stamps of the two inputs an advisory is computed from, then the advisor's clock
+        when each arrived (NaN: none, unknown)."""
         nan = float("nan")
+
+        def received(slot: _InputSlot) -> float:
+            return slot.received_s if slot.latest is not None and slot.received_s is not None \
+                else nan
+
         return (self._air.latest.stamp_s if self._air.latest else nan,
-                self._engines.latest.stamp_s if self._engines.latest else nan)
+                self._engines.latest.stamp_s if self._engines.latest else nan,
+                received(self._air), received(self._engines))
 
     def _stamp(self, now_s: float) -> float:
         samples = (self._air.latest, self._engines.latest)
@@ -680,7 +691,9 @@ class Advisor:
         speed = self._speed_advice(stamp, status, point, shutdown, assessment, target_mach,
                                    target_alt, pf)
         if math.isfinite(wind_stamp) or self.headwind_override_mps is not None:
-            speed = replace(speed, headwind_mps=headwind, wind_stamp_s=wind_stamp)
+            received = self._wind.received_s if math.isfinite(wind_stamp) else None
+            speed = replace(speed, headwind_mps=headwind, wind_stamp_s=wind_stamp,
+                            wind_received_s=float("nan") if received is None else received)
         trim = self._trim_advice(stamp, air, point, target_mach, target_alt)
         # the side advised last for this engine state: the decision's hysteresis
         previous = self._turn_side[1] if self._turn_side[0] is engine_out else None

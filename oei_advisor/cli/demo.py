@@ -58,6 +58,10 @@ class Monitor:
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         sensor = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
         self.latest: dict[str, object] = {}
+        # (sim stamp, wall clock) of the first and the latest air_data: the achieved rate
+        self.first: tuple[float, float] | None = None
+        self.last: tuple[float, float] | None = None
+        self.node.create_subscription(AirData, "air_data", self._clocked, sensor)
         for topic, cls, qos in (("air_data", AirData, sensor),
                                 ("engine_state", EngineState, sensor),
                                 ("advisor/speed", SpeedAdvisory, latched),
@@ -65,6 +69,18 @@ class Monitor:
                                 ("advisor/turn", TurnAdvisory, latched)):
             self.node.create_subscription(cls, topic, lambda m, t=topic: self.latest.__setitem__(
                 t, m), qos)
+
+    def _clocked(self, msg: AirData) -> None:
+        point = (msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, time.monotonic())
+        if self.first is None:
+            self.first = point
+        self.last = point
+
+    def achieved_rtf(self) -> float:
+        """Sim seconds per wall second over what the monitor saw (NaN before 1 s of it)."""
+        if self.first is None or self.last is None or self.last[1] - self.first[1] < 1.0:
+            return float("nan")
+        return (self.last[0] - self.first[0]) / (self.last[1] - self.first[1])
 
     def spin(self, seconds: float) -> None:
         end = time.monotonic() + seconds
@@ -77,7 +93,8 @@ class Monitor:
         rclpy.shutdown(context=self.context)
 
 
-def panel(latest: dict, sim_t0: list[float], duration_s: float):
+def panel(latest: dict, sim_t0: list[float], duration_s: float, rtf: tuple[float, float]
+          = (float("nan"), float("nan"))):
     from rich.console import Group
     from rich.panel import Panel
     from rich.progress_bar import ProgressBar
@@ -128,8 +145,25 @@ def panel(latest: dict, sim_t0: list[float], duration_s: float):
     if turn is not None:
         t.add_row("turn side", SIDES.get(turn.preferred_side, "?"), "why", turn.reason[:60])
     bar = ProgressBar(total=duration_s, completed=min(elapsed, duration_s), width=60)
-    return Panel(Group(t, bar), title=f"OEI advisor demo — {elapsed:5.0f} / {duration_s:.0f} s sim",
-                 border_style="blue")
+    achieved, asked = rtf
+    pace = f" — {achieved:.1f}x of {asked:g}x" if math.isfinite(achieved) else ""
+    behind = math.isfinite(achieved) and achieved < KEEP_UP_FRACTION * asked
+    return Panel(Group(t, bar), title=f"OEI advisor demo — {elapsed:5.0f} / {duration_s:.0f} s "
+                                      f"sim{pace}{' (falling behind)' if behind else ''}",
+                 border_style="red" if behind else "blue")
+
+
+KEEP_UP_FRACTION = 0.9      # below 90 % of the asked rate the demo says it fell behind
+
+
+def pace_line(achieved: float, asked: float, lost: int) -> str:
+    """What the run achieved, first: the rate reached against the rate asked, and the input
+    the recorder lost; "FELL BEHIND" when either says the machine could not keep up."""
+    rate = f"{achieved:.1f}x of {asked:g}x reached" if math.isfinite(achieved) else \
+        f"{asked:g}x asked (rate not measured)"
+    behind = (math.isfinite(achieved) and achieved < KEEP_UP_FRACTION * asked) or lost > 0
+    lost_text = f"the recorder lost {lost} input sample(s)" if lost else "no input lost"
+    return ("FELL BEHIND: " if behind else "kept up: ") + f"{rate}, {lost_text}"
 
 
 FOXGLOVE_PORT = 8765
@@ -190,16 +224,20 @@ def main(argv: list[str] | None = None) -> int:
                       refresh_per_second=4) as live:
                 def tick() -> None:
                     monitor.spin(0.15)
-                    live.update(panel(monitor.latest, sim_t0, scenario.end_s))
+                    live.update(panel(monitor.latest, sim_t0, scenario.end_s,
+                                      (monitor.achieved_rtf(), args.rtf)))
                 codes = run_mission(args.scenario, bag, args.rtf, log_dir=out / "logs",
                                     while_running=tick, extra=extra)
     finally:
+        achieved = monitor.achieved_rtf()
         monitor.close()
     if any(codes.values()):
         console.print(f"[red]a process failed: {codes}; logs in {out / 'logs'}[/]")
         return 1
     summary = analyse(bag)
-    table = Table(title=f"Summary ({time.monotonic() - t_wall:.0f} s wall)")
+    pace = pace_line(achieved, args.rtf, max(summary.recorder_lost, 0))
+    console.print(("[bold red]" if pace.startswith("FELL BEHIND") else "") + pace)
+    table = Table(title=f"Summary ({time.monotonic() - t_wall:.0f} s wall; {pace})")
     table.add_column("")
     table.add_column("")
     for k, v in summary_rows(summary):

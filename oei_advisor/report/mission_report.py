@@ -106,6 +106,7 @@ class MissionSummary:
     perf_factor_final: float = float("nan")
     invalid_advisories: int = 0
     input_completeness: str = ""      # what the recording lost, in words
+    recorder_lost: int = -1           # input samples the recorder counted lost (-1: not known)
     # time series for the plots (seconds on the summary's clock)
     series: dict[str, np.ndarray] = field(default_factory=dict)
 
@@ -144,8 +145,9 @@ def analyse_mission(data: MissionData, bag_path: str | Path = "",
         clock, name = _Clock(first), "first sample (the bag has no scenario origin)"
     t_air = np.array([clock(a) for a in data.air])
     summary = MissionSummary(duration_s=float(t_air[-1]), clock=name)
-    summary.input_completeness = completeness(
-        bag_path, "/air_data", t_air + clock.t0).describe()
+    inputs = completeness(bag_path, "/air_data", t_air + clock.t0)
+    summary.input_completeness = inputs.describe()
+    summary.recorder_lost = inputs.recorder_lost
     _failure_and_detection(summary, data, clock)
     _range_switch(summary, data, clock)
     _advisory_figures(summary, data)

@@ -160,6 +160,7 @@ def speed_to_msg(s: SpeedAdvice, frame_id: str = "base_link") -> SpeedAdvisory:
     msg.best_glide_tas_mps = s.best_glide_tas_mps
     msg.headwind_mps = s.headwind_mps
     msg.wind_stamp = s_to_stamp(s.wind_stamp_s)
+    msg.wind_received_at = s_to_stamp(s.wind_received_s)
     return msg
 
 
@@ -225,6 +226,8 @@ def advisory_speed_msg(a: Advisories, frame_id: str = "base_link") -> SpeedAdvis
     speed.computed_at = s_to_stamp(a.computed_at_s)
     speed.air_data_stamp = s_to_stamp(a.air_data_stamp_s)
     speed.engine_state_stamp = s_to_stamp(a.engine_state_stamp_s)
+    speed.air_data_received_at = s_to_stamp(a.air_data_received_s)
+    speed.engine_state_received_at = s_to_stamp(a.engine_state_received_s)
     return speed
 
 

@@ -118,6 +118,18 @@ class _Feed:
     samples: list[tuple[int, float, object]] = field(default_factory=list)  # (log ns, stamp, x)
     next: int = 0
 
+    def received_s(self, index: int, end: int, named_received_s: float) -> float:
+        """The node's clock when sample ``index`` arrived: for the sample the advisory names
+        (the last one fed, ``end - 1``), the decision record's ``named_received_s`` when the
+        bag has it; else a guess: the recorder's clock (its log time) where the stamp is ahead
+        of it (a future stamp), the stamp itself otherwise (the recorder's lag is not the
+        node's). A sample repeated with one stamp (a frozen sensor) is named by each advisory
+        in turn, so the record goes with the occurrence, not with the stamp."""
+        log_ns, stamp, _ = self.samples[index]
+        if index == end - 1 and named_received_s > 0:
+            return named_received_s
+        return min(log_ns * 1e-9, stamp)
+
     def target(self, used_s: float) -> int:
         """Index just past the sample the node used (stamped ``used_s``): the first one with
         that stamp from here on; else the last one stamped at or before it; else none."""
@@ -133,20 +145,20 @@ class _Feed:
         return i
 
 
-def _feed(advisor: Advisor, air: _Feed, eng: _Feed, air_used_s: float, eng_used_s: float
-          ) -> None:
-    """Feed both topics, interleaved by log time, up to the samples the node had used."""
+def _feed(advisor: Advisor, air: _Feed, eng: _Feed, air_used_s: float, eng_used_s: float,
+          air_received_s: float = 0.0, eng_received_s: float = 0.0) -> None:
+    """Feed both topics, interleaved by log time, up to the samples the node had used (with the
+    times it received them, when the bag records them)."""
     air_end, eng_end = air.target(air_used_s), eng.target(eng_used_s)
     while air.next < air_end or eng.next < eng_end:
         take_air = eng.next >= eng_end or (
             air.next < air_end and air.samples[air.next][0] <= eng.samples[eng.next][0])
-        feed = air if take_air else eng
-        log_ns, stamp, sample = feed.samples[feed.next]
+        feed, end, named = (air, air_end, air_received_s) if take_air else \
+            (eng, eng_end, eng_received_s)
+        index = feed.next
+        _, _, sample = feed.samples[index]
         feed.next += 1
-        # the node's clock at arrival is not recorded: the recorder's (its log time) stands
-        # in for it where the stamp is ahead of it (a future stamp), and the stamp itself
-        # otherwise (the recorder's own lag is not the node's)
-        received_s = min(log_ns * 1e-9, stamp)
+        received_s = feed.received_s(index, end, named)
         if take_air:
             advisor.update_air_data(sample, received_s=received_s)
         else:
@@ -225,6 +237,11 @@ def _recording(bag: Bag, ns: str) -> _Recording:
                       _by_stamp(bag, f"{ns}/advisor/turn", store), first, wind)
 
 
+def _record(rec: SpeedAdvisory, name: str) -> float:
+    """A decision-record time of the advisory (0: not recorded, or a bag from before it)."""
+    return stamp_to_s(getattr(rec, name)) if hasattr(rec, name) else 0.0
+
+
 def _lacks_inputs(rec: SpeedAdvisory, first_input_s: float) -> bool:
     """Made from inputs (or a clock) that the recording does not hold."""
     return (stamp_to_s(rec.header.stamp) < first_input_s - 1e-9 and
@@ -283,7 +300,11 @@ def replay(bag: Bag, config: AdvisorConfig | None = None, variant: str = "correc
     recomputed at the node's ``computed_at`` time, with the objective it states and the perf
     factor the node used (the estimate integrates the whole input history, which recorder and
     node see in slightly different orders: it is checked on its own, ±0.02). The recorder's
-    receive order and lag, the node's dropped samples and odd stamps do not matter.
+    receive order and lag, the node's dropped samples and odd stamps do not matter. Each
+    advisory also records when the node received the samples it names (the decision record:
+    ``*_received_at``); their stamps and ages are judged at those times, so a bag recorded on
+    a loaded machine, where the node's clock and the recorder's drift apart, replays to the
+    same decisions. Bags recorded before the record existed: the arrival is guessed.
     """
     advisor = Advisor(config or AdvisorConfig(), variant=variant)
     ns = namespace.rstrip("/")
@@ -294,16 +315,20 @@ def replay(bag: Bag, config: AdvisorConfig | None = None, variant: str = "correc
     for rec in recording.speeds:
         now = stamp_to_s(rec.computed_at)
         _feed(advisor, recording.air, recording.eng, stamp_to_s(rec.air_data_stamp),
-              stamp_to_s(rec.engine_state_stamp))
+              stamp_to_s(rec.engine_state_stamp), _record(rec, "air_data_received_at"),
+              _record(rec, "engine_state_received_at"))
         # the wind up to the sample the advisory names (or, naming none, arrived before it)
         wind_used = stamp_to_s(rec.wind_stamp) if hasattr(rec, "wind_stamp") else 0.0
         end = recording.wind.target(wind_used) if wind_used > 0 else next(
             (i for i in range(recording.wind.next, len(recording.wind.samples))
              if recording.wind.samples[i][0] > round(now * 1e9)), len(recording.wind.samples))
+        named = _record(rec, "wind_received_at") if wind_used > 0 else 0.0
         while recording.wind.next < end:
-            _, stamp, sample = recording.wind.samples[recording.wind.next]
+            index = recording.wind.next
+            _, stamp, sample = recording.wind.samples[index]
             recording.wind.next += 1
-            advisor.update_wind(sample, received_s=stamp)
+            received = named if index == end - 1 and named > 0 else stamp
+            advisor.update_wind(sample, received_s=received)
         if _lacks_inputs(rec, recording.first_input_s):
             result.skipped += 1
             continue
