@@ -38,18 +38,30 @@ def test_failure_service_clock_and_no_sockets() -> None:
         assert a.pressure_altitude_m == pytest.approx(3048.0, abs=60.0)
         assert a.mach == pytest.approx(0.45, abs=0.01)
         assert 0.0 <= a.heading_rad < 6.2832
-        # 50 Hz in sim time: stamps 20 ms apart
+        # 50 Hz in sim time on JSBSim's 120 Hz steps: intervals of 2 or 3 steps, 20 ms on
+        # average. The subscription is best effort, so on a loaded machine a sample may be
+        # lost (a longer interval): the rate is judged over ten intervals in a row with none
+        # lost (the mean of the last ten, whatever they held, was a wall-clock bound in
+        # disguise)
         dt = [stamp_to_s(b.header.stamp) - stamp_to_s(a.header.stamp)
-              for a, b in zip(engines[-11:-1], engines[-10:], strict=True)]
-        assert sum(dt) / len(dt) == pytest.approx(0.02, abs=0.002)
+              for a, b in itertools.pairwise(engines)]
+        assert all(x > 0 and abs(x * 120 - round(x * 120)) < 1e-3 for x in dt), dt[:20]
+        runs = [dt[i:i + 10] for i in range(len(dt) - 9)
+                if all(round(x * 120) <= 3 for x in dt[i:i + 10])]
+        assert runs, dt
+        assert sum(runs[-1]) / 10 == pytest.approx(0.02, abs=0.002)
         assert client.wait_for_service(timeout_sec=10.0)
         t_request = stamp_to_s(clock[-1].clock)
         future = client.call_async(SetEngineFailure.Request(engine_index=1, failed=True))
         assert h.spin_until(future.done, 10.0) and future.result().success
         assert h.spin_until(lambda: not engines[-1].engines[1].running, 10.0)
-        first_down = next(e for e in engines if not e.engines[1].running)
-        # the service is served within ~0.1 s sim time at 10x; the state shows it at once
-        assert stamp_to_s(first_down.header.stamp) - t_request <= 0.5
+        k = next(i for i, e in enumerate(engines) if not e.engines[1].running)
+        first_down = engines[k]
+        # after the request, and from then on for good (how soon in sim time depends on how
+        # soon the loaded bridge serves the call: the spin's 10 s wall bound is the hang bound)
+        assert stamp_to_s(first_down.header.stamp) >= t_request
+        assert h.spin_until(lambda: len(engines) > k + 20, 10.0)
+        assert not any(e.engines[1].running for e in engines[k:])
         assert first_down.engines[1].fuel_flow_kgps == 0.0
         assert first_down.engines[1].windmilling
         bad = client.call_async(SetEngineFailure.Request(engine_index=7, failed=True))

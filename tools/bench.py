@@ -181,6 +181,10 @@ def bench_sweep() -> None:
            sweep_s=wall)
 
 
+GRAPH_BOUND_S = 60.0      # waiting on the graph or on data: a bound only a hang reaches
+MIN_SAMPLES = 10
+
+
 def bench_latency(seconds: float, on_input: bool = False, executor: str = "single") -> None:
     import rclpy
     from oei_advisor_msgs.msg import AirData, EngineState, SpeedAdvisory
@@ -229,14 +233,28 @@ def bench_latency(seconds: float, on_input: bool = False, executor: str = "singl
                              lambda m: hop_lat.append((now() - stamp_to_s(m.stamp)) / 2),
                              sensor)
     try:
-        t_end = time.monotonic() + 3.0
-        while time.monotonic() < t_end:
-            ex.spin_once(timeout_sec=0.01)
+        # wait on the graph, not a fixed time: the node and the echo subscribed and publishing
+        # (a fixed 3 s found no node on a loaded machine, and the bench died on no samples)
+        ready = lambda: (pub_air.get_subscription_count() >= 1 and  # noqa: E731
+                         pub_eng.get_subscription_count() >= 1 and
+                         pub_ping.get_subscription_count() >= 1 and
+                         node.count_publishers("advisor/speed") >= 1 and
+                         node.count_publishers("bench/pong") >= 1)
+        hang = time.monotonic() + GRAPH_BOUND_S
+        while not ready():
+            if time.monotonic() > hang:
+                raise RuntimeError(f"latency bench: the advisor node or the echo is not on the "
+                                   f"graph after {GRAPH_BOUND_S:.0f} s")
+            ex.spin_once(timeout_sec=0.05)
         adv_lat.clear()
         next_t = time.monotonic()
         next_ping = next_t + 0.01
         t_end = time.monotonic() + seconds
-        while time.monotonic() < t_end:
+        hang = t_end + GRAPH_BOUND_S
+        # the measuring time, then on until both series have samples (bounded: only a hang
+        # reaches the bound)
+        while time.monotonic() < t_end or (min(len(adv_lat), len(hop_lat)) < MIN_SAMPLES and
+                                           time.monotonic() < hang):
             if time.monotonic() >= next_t:
                 a = air_data_to_msg(air(0.0))
                 e = engine_state_to_msg(engines(0.0))
@@ -258,6 +276,9 @@ def bench_latency(seconds: float, on_input: bool = False, executor: str = "singl
         for p in (node_proc, echo):
             p.send_signal(signal.SIGINT)
             p.wait(timeout=10)
+    if not (adv_lat and hop_lat):
+        raise RuntimeError(f"latency bench: no samples ({len(adv_lat)} advisories, "
+                           f"{len(hop_lat)} pings) after {seconds + GRAPH_BOUND_S:.0f} s")
     a = np.array(adv_lat) * 1e3
     h = np.array(hop_lat) * 1e3
     mode = ("on each input" if on_input else "50 Hz timer") + \
