@@ -219,3 +219,10 @@
   replace: "        if False:"
   tests: [test/test_replay_under_load.py::test_the_decision_record_not_the_recorders_clock_judges_the_stamps]
   why: replay judges stamps at the arrival times the node recorded, not the recorder's clock
+
+- id: perf-factor-frozen
+  file: oei_advisor/advisor/perf_factor.py
+  find: "        self.value += alpha * (target - self.value)"
+  replace: "        self.value += 0.0 * alpha * (target - self.value)"
+  tests: [test/test_sim_perturbed.py]
+  why: the perf factor learns the aircraft's fuel flow (a perturbed tail's, within 1 %)

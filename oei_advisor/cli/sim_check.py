@@ -12,7 +12,8 @@ at that mass (no fuel to burn: best specific range, best endurance at this weigh
 perf factor its own filter settles at while the sim flies steady at the sim's best-range Mach
 for five time constants. A perf factor scales every fuel flow alike, so it moves no optimum.
 
-``--turns``: the turn study instead (:mod:`oei_advisor.cli.sim_turns`).
+``--turns``: the turn study instead (:mod:`oei_advisor.cli.sim_turns`). ``--perturb``: the
+advice against perturbed sim aircraft (:mod:`oei_advisor.cli.sim_perturb`).
 
 Exit status: 0 when every target holds (optima within 2 %, trim within its bounds), 1 when
 one does not, 2 for bad arguments.
@@ -28,6 +29,7 @@ import sys
 import numpy as np
 
 from oei_advisor.advisor.perf_factor import FuelSample, PerfFactorEstimator
+from oei_advisor.cli.sim_perturb import PERTURBATIONS, print_perturbation, run_perturbation
 from oei_advisor.cli.sim_turns import print_turns, run_turns
 from oei_advisor.perf.atmosphere import FT_TO_M, NM_TO_M, isa
 from oei_advisor.perf.model import EngineOut, PerformanceModel
@@ -92,7 +94,7 @@ def settle_perf_factor(flight: SteadyFlight, model: PerformanceModel, altitude_m
 
 def run_check(altitude_ft: float, mass_kg: float, engine_out: str,
               mach_grid: np.ndarray, manual: bool = True, isa_dev_k: float = 0.0,
-              sim_source: str | None = None) -> dict:
+              sim_source: str | None = None, settle_s: float = PERF_FACTOR_SETTLE_S) -> dict:
     """The sim's own optima and trim against the advisory's, on a day ``isa_dev_k`` from ISA
     (JSBSim's atmosphere and the model both at that deviation; the model at the pressure
     altitude the sim flew, which a temperature bias moves off the geometric one).
@@ -112,7 +114,8 @@ def run_check(altitude_ft: float, mass_kg: float, engine_out: str,
     tas = np.array([p.tas_mps for _, p in flown])
     sim_end = _vertex(mach, flow, int(np.argmin(flow)))
     sim_rng = _vertex(mach, tas / flow, int(np.argmax(tas / flow)))
-    estimator, ratio_median = settle_perf_factor(flight, model, h, mass_kg, idx, eo, sim_rng)
+    estimator, ratio_median = settle_perf_factor(flight, model, h, mass_kg, idx, eo, sim_rng,
+                                                 settle_s)
     modelled = model.level_flight(mach, h, mass_kg, eo, atm=isa(h, isa_dev_k)).fuel_flow_kgps
     perf_factor = estimator.factor
     pa = analyse_point(model, h, mass_kg, eo, usable_fuel_kg=0.0, perf_factor=perf_factor,
@@ -218,8 +221,20 @@ def main(argv: list[str] | None = None) -> int:
                     help="instead: the turn study (steady turns flown on the sim against the "
                          "turn advice, a grid and the slowest turns; see oei_advisor.cli."
                          "sim_turns); the other options do not apply")
+    ap.add_argument("--perturb", choices=("all", *PERTURBATIONS), default=None,
+                    help="instead: the advice against sim aircraft that differ from the model "
+                         "(oei_advisor.cli.sim_perturb; 6,000 ft, 55 t, right engine out)")
     ap.add_argument("--json", action="store_true", help="print the result as JSON")
     args = ap.parse_args(argv)
+    if args.perturb:
+        names = list(PERTURBATIONS) if args.perturb == "all" else [args.perturb]
+        results = [run_perturbation(n) for n in names]
+        if args.json:
+            print(json.dumps(results, indent=2))
+        else:
+            for r in results:
+                print_perturbation(r)
+        return 0 if all(r["passed"] for r in results) else 1
     if args.turns:
         result = run_turns()
         if args.json:

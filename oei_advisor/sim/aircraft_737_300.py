@@ -54,6 +54,14 @@ class SimCalibration:
     # model too). TSFC depends on M, θ and FN/(δ FN*), not on the rating, so a higher rating
     # changes no fuel flow, only what can be held.
     rating_scale: float = 1.0
+    # perturbed aircraft (oei-sim-check --perturb): a tail that differs from the model as real
+    # tails do. TSFC x tsfc_scale; each engine's thrust x its entry (by engine index)
+    tsfc_scale: float = 1.0
+    engine_thrust_scales: tuple[float, ...] = ()
+
+    def engine_scale(self, index: int) -> float:
+        return self.engine_thrust_scales[index] if index < len(self.engine_thrust_scales) \
+            else 1.0
 
 
 def _comment(parent: ET.Element, index: int, text: str) -> None:
@@ -223,12 +231,12 @@ def _aerodynamics(aero: ET.Element, model: PerformanceModel, cal: SimCalibration
     yaw.append(fn)
 
 
-def _engine_xml(model: PerformanceModel, idle_table: tuple, rating_scale: float = 1.0
-                ) -> ET.Element:
+def _engine_xml(model: PerformanceModel, idle_table: tuple, rating_scale: float = 1.0,
+                tsfc_scale: float = 1.0, name: str = ENGINE_FILE) -> ET.Element:
     p = model.aircraft.propulsion
     static_lbf = p.static_thrust_sea_level_n * LBF_PER_N
     mct = p.max_continuous_over_cruise
-    eng = ET.Element("turbine_engine", name=ENGINE_FILE)
+    eng = ET.Element("turbine_engine", name=name)
     eng.append(ET.Comment(
         " oei_advisor: derived from JSBSim's CFM56.xml (Aero-Matic v 0.8) for the calibrated "
         "737-300. Static thrust the thesis's Table 1 (98.1 kN); full throttle is the maximum-"
@@ -248,7 +256,7 @@ def _engine_xml(model: PerformanceModel, idle_table: tuple, rating_scale: float 
     v = model.variant
     # JSBSim reads <tsfc> itself as a function body when it holds an operation
     prod = ET.SubElement(ET.SubElement(eng, "tsfc"), "product")
-    ET.SubElement(prod, "value").text = f"{v.sfc_correction_factor:.6g}"
+    ET.SubElement(prod, "value").text = f"{v.sfc_correction_factor * tsfc_scale:.6g}"
     pw = ET.SubElement(prod, "pow")
     ET.SubElement(pw, "property").text = "atmosphere/theta"
     ET.SubElement(pw, "value").text = f"{v.sfc_theta_exponent:.6g}"
@@ -357,8 +365,11 @@ def build(jsbsim_root: str | Path, out_dir: str | Path,
                     f"is in Cl_dr already; was {stock_z} in")
     prop = fdm.find("propulsion")
     engine_y = []
-    for engine in prop.findall("engine"):
-        engine.set("file", ENGINE_FILE)
+    files = []
+    for index, engine in enumerate(prop.findall("engine")):
+        file = ENGINE_FILE if cal.engine_scale(index) == 1.0 else f"{ENGINE_FILE}-{index}"
+        engine.set("file", file)
+        files.append((file, cal.engine_scale(index)))
         engine_y.append(float(engine.find("thruster/location/y").text))
     _comment(prop, 0, f"engines: {ENGINE_FILE} (Engines/), the CFM56 with an MCT rating and "
                       "Eq. 5 TSFC")
@@ -373,10 +384,12 @@ def build(jsbsim_root: str | Path, out_dir: str | Path,
     stock = ET.parse(root / "engine" / "CFM56.xml").getroot()
     idle = _read_table(next(f for f in stock.findall("function") if f.get("name") ==
                             "IdleThrust"))
-    eng = ET.ElementTree(_engine_xml(model, idle, cal.rating_scale))
-    ET.indent(eng, space="  ")
-    eng.write(target / "Engines" / f"{ENGINE_FILE}.xml", encoding="unicode",
-              xml_declaration=True)
+    for file, scale in sorted(set(files)):
+        eng = ET.ElementTree(_engine_xml(model, idle, cal.rating_scale * scale, cal.tsfc_scale,
+                                         file))
+        ET.indent(eng, space="  ")
+        eng.write(target / "Engines" / f"{file}.xml", encoding="unicode",
+                  xml_declaration=True)
     for extra in (root / "aircraft" / "737").glob("*.xml"):
         if extra.name != "737.xml":
             (target / extra.name).write_bytes(extra.read_bytes())
