@@ -118,7 +118,8 @@ MAY_BE_NAN = {"vmca_tas_mps",                      # all engines operating
               "driftdown_altitude_m", "driftdown_tas_mps",   # the altitude can be held
               "one_engine_out_best_endurance_s", "shutdown_endurance_gain_fraction",  # OEI
               "best_glide_tas_mps",                # both engines out only
-              "headwind_mps", "wind_stamp_s"}      # no wind input: still air
+              "headwind_mps", "wind_stamp_s",      # no wind input: still air
+              "wind_received_s"}                   # and so no arrival to record
 WHEN_HOLDABLE = {"max_level_tas_mps"}              # no level flight when it cannot be held
 
 
