@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from oei_advisor.advisor.turn_advice import EITHER_TOLERANCE, recommend_turn
 from oei_advisor.perf.atmosphere import FT_TO_M
 from oei_advisor.perf.model import EngineOut, PerformanceModel
-from oei_advisor.perf.turning import TurnSide, turn_margins
+from oei_advisor.perf.turning import TurnSide, tighter_margin, turn_margins
 from oei_advisor.sim.steady_turn import SteadyTurnPoint, SteadyTurns
 
 CONTROL_TOLERANCE = 0.15
@@ -69,7 +69,7 @@ def _close(model_rad: float, sim_rad: float) -> bool:
 def flown_margin(p: SteadyTurnPoint, turns: SteadyTurns) -> float:
     """The margin the flown turn left on its tighter control (the advice's own measure)."""
     lim = turns.limits
-    return min(1.0 - abs(p.rudder_rad) / lim.rudder_rad, 1.0 - abs(p.aileron_rad) / lim.aileron_rad)
+    return tighter_margin(p.rudder_rad, p.aileron_rad, lim.rudder_rad, lim.aileron_rad)
 
 
 def fly_condition(turns: SteadyTurns, altitude_ft: float, mass_kg: float, mach: float,

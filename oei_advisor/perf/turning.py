@@ -128,6 +128,15 @@ class TurnMargins:
 BANK_SWEEP_POINTS = 61
 
 
+def tighter_margin(rudder_rad: float, aileron_rad: float, rudder_limit_rad: float,
+                   aileron_limit_rad: float) -> float:
+    """The margin a turn leaves on its tighter control, as a fraction of that control's limit:
+    min(1 - |δr|/δr,max, 1 - |δa|/δa,max). The one definition: the advice's, the sim study's
+    and the demo report's."""
+    return min(1.0 - abs(rudder_rad) / rudder_limit_rad, 1.0 - abs(aileron_rad) /
+               aileron_limit_rad)
+
+
 def _excess(model: PerformanceModel, t: TurnTrim) -> dict[str, np.ndarray]:
     """Per limit, demand over limit minus 1 (> 0 beyond it)."""
     lim = model.aircraft.limits
@@ -186,7 +195,7 @@ def _side(sol: ConditionSolution, side: TurnSide, bank_mag: float, mach: float,
         turn_rate_radps=float(here.turn_rate_radps[0]), rudder_rad=rudder, aileron_rad=aileron,
         sideslip_rad=0.0, yawing_moment_to_balance_nm=float(here.yawing_moment_nm[0]),
         rudder_margin_rad=margins[0], aileron_margin_rad=margins[1],
-        margin_fraction=min(margins[0] / lim.rudder_rad, margins[1] / lim.aileron_rad),
+        margin_fraction=tighter_margin(rudder, aileron, lim.rudder_rad, lim.aileron_rad),
         held=bool(within[0]), thrust_holds=bool(here.thrust_holds[0]),
         turn_min_control_tas_mps=control_m * a, turn_min_tas_mps=found.get(limit, np.nan) * a,
         turn_limit=limit,

@@ -15,6 +15,7 @@ from oei_advisor.advisor.core import Validity
 from oei_advisor.aircraft.loader import load_aircraft
 from oei_advisor.bag.completeness import completeness
 from oei_advisor.perf.cruise import Objective
+from oei_advisor.perf.turning import tighter_margin
 from oei_advisor.timebase import stamp_to_s
 from oei_advisor.units import FT_TO_M, KT_TO_MPS, NM_TO_M
 
@@ -385,8 +386,8 @@ def control_limits() -> tuple[float, float]:
 def flown_margin(turn: TurnRecord, rudder_limit_rad: float, aileron_limit_rad: float) -> float:
     """The margin a flown turn left on its tighter control, as the advisory states its own:
     min(1 - |rudder|/limit, 1 - |aileron|/limit), steady-turn means."""
-    return min(1.0 - abs(turn.mean_rudder_rad) / rudder_limit_rad,
-               1.0 - abs(turn.mean_aileron_rad) / aileron_limit_rad)
+    return tighter_margin(turn.mean_rudder_rad, turn.mean_aileron_rad, rudder_limit_rad,
+                          aileron_limit_rad)
 
 
 def turn_verdict(summary: MissionSummary, limits: tuple[float, float]) -> str:
