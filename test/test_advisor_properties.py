@@ -121,6 +121,8 @@ MAY_BE_NAN = {"vmca_tas_mps",                      # all engines operating
               "headwind_mps", "wind_stamp_s",      # no wind input: still air
               "wind_received_s"}                   # and so no arrival to record
 WHEN_HOLDABLE = {"max_level_tas_mps"}              # no level flight when it cannot be held
+# no level flight at the assured thrust above the assured ceiling (SpeedAdvisory.msg)
+WHEN_ASSURED = {"assured_max_level_tas_mps"}
 
 
 @settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -140,6 +142,8 @@ def test_valid_advisories_have_numbers_and_respect_hard_limits(
     names = [n for n in s.__dataclass_fields__ if isinstance(getattr(s, n), float)]
     for name in names:
         if name in MAY_BE_NAN or (name in WHEN_HOLDABLE and not s.altitude_holdable):
+            continue
+        if name in WHEN_ASSURED and not alt_ft * FT_TO_M < s.assured_ceiling_m - 1.0:
             continue
         assert math.isfinite(getattr(s, name)), (name, s)
     for o in (s.best_range, s.best_endurance):

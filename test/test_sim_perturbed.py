@@ -10,6 +10,11 @@ import numpy as np
 import pytest
 
 from oei_advisor.cli.sim_perturb import PERTURBATIONS, run_perturbation
+from oei_advisor.perf.atmosphere import isa
+from oei_advisor.perf.model import EngineOut, PerformanceModel
+from oei_advisor.sim.aircraft_737_300 import build
+from oei_advisor.sim.calibration import default_root
+from oei_advisor.sim.steady import SteadyFlight
 
 GRID = np.round(np.arange(0.30, 0.601, 0.01), 3)
 
@@ -32,3 +37,97 @@ def test_a_fuel_flow_factor_sees_drag_and_tsfc_but_not_thrust() -> None:
     drag = run_perturbation("drag+6%", mach_grid=GRID)
     assert abs(weak["perf_factor"] - base["perf_factor"]) < 0.005
     assert drag["perf_factor"] / base["perf_factor"] > 1.03
+
+
+# --- what a fuel-flow factor cannot see, said (perf/thrust_assurance.py) ---------------------
+# Expected values are the perturbed sims' own: the highest altitude and speed each holds in
+# JSBSim's trim. The model's figures enter only through the advisor under test.
+
+def _advisory(altitude_m: float, mass_kg: float, mach: float, perf_factor: float,
+              residual_climb_mps: float | None = None):
+    from advisor_inputs import air, engines
+
+    from oei_advisor.advisor.core import Advisor, AdvisorConfig
+    extra = {} if residual_climb_mps is None else {"ceiling_residual_climb_mps":
+                                                   residual_climb_mps}
+    adv = Advisor(AdvisorConfig(perf_factor_mode="fixed", perf_factor_value=perf_factor,
+                                **extra))
+    adv.update_air_data(air(100.0, alt_ft=altitude_m / 0.3048, mach=mach), received_s=100.0)
+    adv.update_engine_state(engines(100.0, mass=mass_kg, fuel=8_000.0), received_s=100.0)
+    return adv.compute(100.05)
+
+
+def _flight(name: str, tmp_path) -> SteadyFlight:
+    return SteadyFlight(source=str(build(default_root(), str(tmp_path), PERTURBATIONS[name])))
+
+
+def _fuel_flow_ratio(flight: SteadyFlight, altitude_m: float, mach: float, mass_kg: float
+                     ) -> float:
+    """The sim's true measured-over-modelled fuel flow (what the perf factor converges to,
+    within 0.05 %: the test above)."""
+    model = PerformanceModel(variant="corrected")
+    p = flight.point(altitude_m, mach, mass_kg, 1)
+    assert p is not None and p.steady
+    lf = model.level_flight(mach, p.altitude_m, mass_kg, EngineOut.RIGHT, atm=isa(p.altitude_m))
+    return p.fuel_flow_kgps / float(lf.fuel_flow_kgps)
+
+
+def _holds(flight: SteadyFlight, altitude_m: float, mach: float, mass_kg: float) -> bool:
+    p = flight.point(altitude_m, mach, mass_kg, 1)
+    return p is not None and p.steady
+
+
+@pytest.mark.parametrize("residual_climb_mps,high_m,low_m", [
+    (None, 5_150.0, 4_300.0),       # the default: the manual's 100 ft/min to spare
+    (0.0, 5_300.0, 4_300.0),        # thrust = drag, no climb to spare
+])
+def test_a_weak_engine_the_factor_cannot_see_is_said(tmp_path, residual_climb_mps, high_m,
+                                                      low_m) -> None:
+    """Thrust -5 %, 55 t, right engine out. Above 5,100 m the weak tail holds no speed level
+    (the sim's trim fails from M 0.40 to 0.46), yet the model holds it: the advisor keeps its
+    advice but says the altitude is above its assured ceiling (reason and a WARN in
+    /diagnostics). Lower, inside the assured limits, it says nothing, and the weak tail holds
+    the advised speeds."""
+    weak, mass = _flight("thrust-5%", tmp_path), 55_000.0
+    assert not any(_holds(weak, high_m, m, mass) for m in (0.40, 0.42, 0.44, 0.46))
+    pf = _fuel_flow_ratio(weak, 4_300.0, 0.42, mass)
+    high = _advisory(high_m, mass, 0.43, pf, residual_climb_mps)
+    assert high.speed.altitude_holdable                       # the model's thrust holds it
+    assert "assured ceiling" in high.speed.status.reason, high.speed.status.reason
+    margin = {d.name: d for d in high.diagnostics}["oei_advisor: thrust margin"]
+    assert margin.level == 1 and "assured ceiling" in margin.message
+    assert high.speed.assured_ceiling_m < high_m < high.speed.ceiling_m
+    low = _advisory(low_m, mass, 0.43, pf, residual_climb_mps)
+    assert "assured" not in low.speed.status.reason, low.speed.status.reason
+    assert {d.name: d for d in low.diagnostics}["oei_advisor: thrust margin"].level == 0
+    assert low.speed.assured_ceiling_m > low_m
+    for m in (low.speed.best_range.mach, low.speed.best_endurance.mach):
+        assert _holds(weak, low_m, m, mass), m
+
+
+def test_a_speed_a_weak_engine_cannot_hold_is_said(tmp_path) -> None:
+    """Thrust -5 %, 55 t, 4,900 m, thrust = drag as the ceiling's convention: inside the
+    assured ceiling, but best range (M 0.50) lies beyond what the weak tail holds (M 0.46 of
+    the sweep, not 0.48): the advisor names it as above the assured Vmax (a WARN)."""
+    weak, mass, h = _flight("thrust-5%", tmp_path), 55_000.0, 4_900.0
+    assert _holds(weak, h, 0.46, mass) and not _holds(weak, h, 0.48, mass)
+    pf = _fuel_flow_ratio(weak, 4_300.0, 0.42, mass)
+    a = _advisory(h, mass, 0.43, pf, 0.0)
+    assert a.speed.best_range.mach > 0.48
+    assert "best range" in a.speed.status.reason and "assured Vmax" in a.speed.status.reason
+    assert {d.name: d for d in a.diagnostics}["oei_advisor: thrust margin"].level == 1
+    assert a.speed.assured_max_level_tas_mps < 0.48 * float(isa(h).speed_of_sound_mps)
+
+
+def test_drag_the_factor_sees_bounds_the_advised_speed(tmp_path) -> None:
+    """Drag +6 %, 60 t, 3,048 m, right engine out: the sim holds M 0.46 and not M 0.47. Taking
+    the perf factor as drag, the advisor keeps best range at a speed the sim holds (before:
+    M 0.481 against the model's own Vmax, which this tail cannot reach)."""
+    draggy, mass, h = _flight("drag+6%", tmp_path), 60_000.0, 3_048.0
+    assert _holds(draggy, h, 0.46, mass) and not _holds(draggy, h, 0.47, mass)
+    pf = _fuel_flow_ratio(draggy, h, 0.42, mass)
+    a = _advisory(h, mass, 0.45, pf)
+    best = a.speed.best_range.mach
+    assert best <= 0.47, best
+    assert _holds(draggy, h, best, mass), best
+    assert a.speed.max_level_tas_mps <= 0.47 * float(isa(h).speed_of_sound_mps)

@@ -226,3 +226,31 @@
   replace: "        self.value += 0.0 * alpha * (target - self.value)"
   tests: [test/test_sim_perturbed.py]
   why: the perf factor learns the aircraft's fuel flow (a perturbed tail's, within 1 %)
+
+- id: vmax-ignores-the-factor-as-drag
+  file: oei_advisor/perf/thrust_assurance.py
+  find: "    return _rounded_down(1.0 / _as_drag(perf_factor))"
+  replace: "    return 1.0"
+  tests: ["test/test_sim_perturbed.py::test_drag_the_factor_sees_bounds_the_advised_speed"]
+  why: the advised speed stays below the Vmax of the perf factor taken as drag
+
+- id: no-unseen-thrust-deficit
+  file: oei_advisor/perf/thrust_assurance.py
+  find: "UNSEEN_THRUST_DEFICIT_FRACTION = 0.05"
+  replace: "UNSEEN_THRUST_DEFICIT_FRACTION = 0.0"
+  tests: ["test/test_sim_perturbed.py::test_a_weak_engine_the_factor_cannot_see_is_said"]
+  why: the assured ceiling allows for a live engine weaker than any fuel flow shows
+
+- id: assured-ceiling-never-said
+  file: oei_advisor/advisor/core.py
+  find: "        if point.altitude_m > point.assured_ceiling_m:"
+  replace: "        if False:"
+  tests: ["test/test_sim_perturbed.py::test_a_weak_engine_the_factor_cannot_see_is_said"]
+  why: an altitude above the assured ceiling is said (reason and WARN)
+
+- id: assured-vmax-never-said
+  file: oei_advisor/advisor/core.py
+  find: "            if math.isfinite(mach) and mach > assured + 1e-4]"
+  replace: "            if False]"
+  tests: ["test/test_sim_perturbed.py::test_a_speed_a_weak_engine_cannot_hold_is_said"]
+  why: an advised speed above the assured Vmax is said (reason and WARN)

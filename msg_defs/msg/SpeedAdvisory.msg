@@ -49,7 +49,7 @@ float64 stall_tas_mps
 float64 vmca_tas_mps
 float64 min_level_tas_mps             # Vmin: thrust available = drag, low-speed side
 float64 max_level_tas_mps             # Vmax: the lower of thrust available = drag (high-speed
-                                      # side) and Vmo/Mmo
+                                      # side, the perf factor taken as drag) and Vmo/Mmo
 float64 max_operating_tas_mps         # Vmo/Mmo (certified limit) at the present altitude
 
 # the loiter question, with all engines operating: would shutting one engine down now help?
@@ -67,6 +67,12 @@ float64 ceiling_pressure_altitude_m   # with the operative engines, at the prese
 float64 absolute_ceiling_pressure_altitude_m   # thrust = drag, no residual climb
 float64 ceiling_residual_climb_mps
 bool altitude_holdable                # at or below ceiling_pressure_altitude_m
+# the assured limits: the thrust available times assured_thrust_scale = (1 - 0.05) / perf
+# factor (a live engine 5 % weaker than any fuel flow can show, and the factor taken as drag);
+# above the assured ceiling the status is DEGRADED
+float64 assured_thrust_scale
+float64 assured_max_level_tas_mps     # NaN: no level flight at that thrust
+float64 assured_ceiling_pressure_altitude_m
 float64 driftdown_pressure_altitude_m # the level-off altitude; NaN when the altitude can be held
 float64 driftdown_tas_mps             # at the level-off altitude; NaN when it can be held
 # the drift-down from the present altitude to the level-off (NaN / empty when it can be held):

@@ -50,6 +50,11 @@ from oei_advisor.perf.envelope import best_glide_tas_mps
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.point import PointAnalysis, TrimState, analyse_point, trim_of, trim_state
 from oei_advisor.perf.solution import ConditionSolution, FlightCondition, lateral_policy, solve
+from oei_advisor.perf.thrust_assurance import (
+    UNSEEN_THRUST_DEFICIT_FRACTION,
+    assured_thrust_scale,
+    factor_thrust_scale,
+)
 from oei_advisor.perf.turning import TurnSide
 
 T = TypeVar("T")
@@ -111,7 +116,8 @@ class SpeedAdvice:
     stall_tas_mps: float = float("nan")
     vmca_tas_mps: float = float("nan")
     min_level_tas_mps: float = float("nan")
-    max_level_tas_mps: float = float("nan")       # the lower of thrust = drag and Vmo/Mmo
+    max_level_tas_mps: float = float("nan")       # the lower of thrust = drag (the perf factor
+                                                  # as drag) and Vmo/Mmo
     max_operating_tas_mps: float = float("nan")   # Vmo/Mmo at the present altitude
     ceiling_m: float = float("nan")
     altitude_holdable: bool = False
@@ -127,6 +133,10 @@ class SpeedAdvice:
     delta_isa_k: float = float("nan")            # the day's ISA deviation every figure used
     absolute_ceiling_m: float = float("nan")     # thrust = drag, no residual climb
     ceiling_residual_climb_mps: float = float("nan")   # the climb ceiling_m leaves
+    # the assured limits (perf/thrust_assurance.py): thrust available x this scale = drag
+    assured_thrust_scale: float = float("nan")
+    assured_max_level_tas_mps: float = float("nan")   # NaN: no level flight at that thrust
+    assured_ceiling_m: float = float("nan")
     driftdown: DriftDownProfile = field(default_factory=DriftDownProfile)
 
 
@@ -558,28 +568,34 @@ class Advisor:
         return sol
 
     def _analysis(self, air: AirDataInput, eng: EngineStateInput, engine_out: EngineOut,
-                  headwind: float = 0.0) -> tuple[PointAnalysis, PointAnalysis | None]:
+                  headwind: float = 0.0, pf: float = 1.0
+                  ) -> tuple[PointAnalysis, PointAnalysis | None]:
         """The point analysis (and, with all engines running, the one-engine-out one), read off
         the condition's solution; kept per condition, Mach bucket (the turn margins are at the
-        present speed) and headwind bucket (0.5 m/s: best range over the ground)."""
+        present speed), headwind bucket (0.5 m/s: best range over the ground) and the perf
+        factor's two thrust scales (0.005 steps: the optima stay below the Vmax of the factor
+        as drag; perf/thrust_assurance.py)."""
         usable = self._usable_fuel(eng)
         sol = self._solution(air, eng, engine_out, usable)
         headwind = quantised_headwind_mps(headwind)
-        key = (id(sol), round(air.mach / 0.005), self.config.schedule, headwind)
+        scales = {"factor_thrust_scale": factor_thrust_scale(pf),
+                  "assured_thrust_scale": assured_thrust_scale(pf)}
+        key = (id(sol), round(air.mach / 0.005), self.config.schedule, headwind,
+               *scales.values())
         hit = self._cache.get(key)
         if hit is not None and hit[0].solution is sol:
             self._cache.move_to_end(key)
             return hit
         point = analyse_point(self.model, sol.condition.altitude_m, sol.condition.mass_kg,
                               engine_out, mach=air.mach, schedule=self.config.schedule,
-                              solution=sol, headwind_mps=headwind)
+                              solution=sol, headwind_mps=headwind, **scales)
         shutdown = None
         if engine_out is EngineOut.NONE:
             oei = self._solution(air, eng, EngineOut.RIGHT, usable)
             shutdown = analyse_point(self.model, oei.condition.altitude_m,
                                      oei.condition.mass_kg, EngineOut.RIGHT, mach=air.mach,
                                      schedule=self.config.schedule, solution=oei,
-                                     headwind_mps=headwind)
+                                     headwind_mps=headwind, **scales)
         self._cache[key] = (point, shutdown)
         if len(self._cache) > self.cache_size:
             self._cache.popitem(last=False)
@@ -668,7 +684,7 @@ class Advisor:
         engine_out = assessment.engine_out
         assert engine_out is not None
         headwind, wind_stamp, wind_note, wind_degrades = self._headwind(air)
-        point, shutdown = self._analysis(air, eng, engine_out, headwind)
+        point, shutdown = self._analysis(air, eng, engine_out, headwind, pf)
         notes: list[str] = list(assessment.transients) + list(assessment.notes)
         if wind_note:
             notes.append(wind_note)
@@ -685,6 +701,9 @@ class Advisor:
                                                                 point.drift_down.holdable)
         notes += speed_notes
         validity = max(validity, speed_validity)
+        assurance_note = self._assurance_note(point, target_mach)
+        if assurance_note:
+            notes.append(assurance_note)
         if wind_degrades or temperature_note:
             validity = max(validity, Validity.DEGRADED)
         status = Status(validity, "; ".join(notes))
@@ -703,8 +722,36 @@ class Advisor:
             else Status(Validity.DEGRADED, rec.reason)
         turn = TurnAdvice(stamp, turn_status, rec)
         result = self._advisory_entry(validity, status.reason, target_mach, point.ceiling_m)
-        return Advisories(now_s, speed, trim, turn, (*diagnostics, result), engine_out,
+        margin = DiagnosticEntry(
+            "oei_advisor: thrust margin", 1 if assurance_note else 0,
+            assurance_note or "the altitude and the advised speed are within the assured "
+            "limits",
+            (("assured_thrust_scale", f"{point.assured_thrust_scale:.3f}"),
+             ("assured_ceiling_m", f"{point.assured_ceiling_m:.0f}")))
+        return Advisories(now_s, speed, trim, turn, (*diagnostics, margin, result), engine_out,
                           *self._input_stamps())
+
+    @staticmethod
+    def _assurance_note(point: PointAnalysis, target_mach: float) -> str:
+        """Where the advice leans on thrust it cannot confirm (perf/thrust_assurance.py): the
+        altitude, or the advised speed, is held by the model's thrust but not by the assured
+        thrust. Said in the reason and as a WARN in /diagnostics; the validity stands (the
+        speeds are the best the model knows; what is uncertain is whether they hold)."""
+        if not point.drift_down.holdable:
+            return ""
+        cause = (f"the live engine {100 * UNSEEN_THRUST_DEFICIT_FRACTION:.0f} % weak, which "
+                 f"no fuel-flow factor shows, and the perf factor as drag")
+        if point.altitude_m > point.assured_ceiling_m:
+            return (f"the altitude is above the assured ceiling {point.assured_ceiling_m:.0f} m "
+                    f"({cause}); the model's ceiling is {point.ceiling_m:.0f} m")
+        assured = point.envelope.assured_max_level_mach
+        above = [f"{label} M{mach:.3f}" for label, mach in (
+            ("the target", target_mach), ("best range", point.best_range.mach),
+            ("best endurance", point.best_endurance.mach))
+            if math.isfinite(mach) and mach > assured + 1e-4]
+        if above:
+            return (f"{', '.join(above)} above the assured Vmax M{assured:.3f} ({cause})")
+        return ""
 
     def _advisory_entry(self, validity: Validity, reason: str, target_mach: float,
                         ceiling_m: float) -> DiagnosticEntry:
@@ -759,7 +806,7 @@ class Advisor:
             target_mach=target_mach, target_tas_mps=target_tas, target_cas_mps=target_cas,
             best_range=advice(point.best_range), best_endurance=advice(point.best_endurance),
             stall_tas_mps=env.stall_mach * a, vmca_tas_mps=env.vmca_mach * a,
-            min_level_tas_mps=env.min_level_mach * a, max_level_tas_mps=env.max_speed_mach * a,
+            min_level_tas_mps=env.min_level_mach * a, max_level_tas_mps=env.advisable_max_mach * a,
             max_operating_tas_mps=env.max_operating_mach * a,
             ceiling_m=point.ceiling_m, altitude_holdable=point.drift_down.holdable,
             delta_isa_k=point.solution.condition.delta_isa_k,
@@ -770,6 +817,11 @@ class Advisor:
             driftdown_tas_mps=point.drift_down.target_tas_mps,
             one_engine_out_best_endurance_s=oei_end, shutdown_endurance_gain_fraction=gain,
             shutdown_altitude_holdable=oei_hold,
+            assured_thrust_scale=point.assured_thrust_scale,
+            assured_max_level_tas_mps=(min(env.assured_max_level_mach, env.max_speed_mach) * a
+                                       if not math.isnan(env.assured_max_level_mach)
+                                       else float("nan")),
+            assured_ceiling_m=point.assured_ceiling_m,
         )
 
     def _trim_advice(self, stamp: float, air: AirDataInput, point: PointAnalysis,

@@ -171,11 +171,12 @@ def _parabolic_vertex(x: np.ndarray, y: np.ndarray, i: int) -> float:
 
 
 def usable_speed_range(envelope: SpeedEnvelope, model: PerformanceModel) -> tuple[float, float]:
-    """[lowest usable, highest sustainable] Mach; (nan, nan) when level flight is impossible."""
+    """[lowest usable, highest sustainable] Mach; (nan, nan) when level flight is impossible.
+    The top is Vmax, Vmo/Mmo and the assured Vmax (:attr:`SpeedEnvelope.advisable_max_mach`)."""
     if not envelope.level_flight_possible:
         return float("nan"), float("nan")
     lo = envelope.lowest_usable_mach
-    hi = min(envelope.max_speed_mach, model.variant.sweep_max_mach)   # Vmo/Mmo bound it
+    hi = min(envelope.advisable_max_mach, model.variant.sweep_max_mach)
     if lo >= hi:
         return float("nan"), float("nan")
     return lo, hi

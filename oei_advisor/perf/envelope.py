@@ -33,6 +33,12 @@ class SpeedEnvelope:
     max_level_capped: bool         # that is the variant's sweep cap, not a crossing
     speed_of_sound_mps: float
     max_operating_mach: float = float("inf")   # the lower of Mmo and Vmo (CAS) here
+    # Vmax with the thrust available scaled (:mod:`oei_advisor.perf.thrust_assurance`): by
+    # 1 / perf factor (the factor taken as drag: the advice's Vmax), and by the assured scale
+    # (a live engine weaker than any fuel flow shows, too). The model's Vmax where not scaled;
+    # NaN: no level flight at all at that thrust
+    factor_max_level_mach: float = float("nan")
+    assured_max_level_mach: float = float("nan")
 
     @property
     def level_flight_possible(self) -> bool:
@@ -49,6 +55,16 @@ class SpeedEnvelope:
         if self.max_operating_mach < self.max_level_mach:
             return "vmo_mmo"
         return "sweep" if self.max_level_capped else "thrust"
+
+    @property
+    def advisable_max_mach(self) -> float:
+        """The highest speed the advice may choose: :attr:`max_speed_mach`, lowered to the
+        Vmax with the perf factor taken as drag where that still leaves a speed range above
+        the lowest usable speed (where it does not, the model's range stands)."""
+        factor = self.factor_max_level_mach
+        if math.isfinite(factor) and factor > self.lowest_usable_mach:
+            return float(min(self.max_speed_mach, factor))
+        return self.max_speed_mach
 
     @property
     def lowest_usable_mach(self) -> float:
@@ -157,13 +173,22 @@ def _crossings(grid: np.ndarray, f: np.ndarray) -> tuple[float, float, bool]:
     return low, high, False
 
 
-def envelope_of(sol: ConditionSolution) -> SpeedEnvelope:
-    """Vstall, Vmca, Vmin and Vmax (Tables 11, 13, 14), read off the condition's solution."""
+def envelope_of(sol: ConditionSolution, factor_scale: float = 1.0,
+                assured_scale: float = 1.0) -> SpeedEnvelope:
+    """Vstall, Vmca, Vmin and Vmax (Tables 11, 13, 14), read off the condition's solution;
+    with the two thrust scales (:mod:`oei_advisor.perf.thrust_assurance`) the high-speed
+    crossings of scale x thrust available = drag."""
     model, c = sol.model, sol.condition
     a = sol.speed_of_sound_mps
     lf = sol.cruise
     excess = sol.row(np.asarray(lf.excess_thrust_n), 0)
     low, high, capped = _crossings(sol.mach, excess)
+    drag = sol.row(np.asarray(lf.drag_n), 0)
+
+    def scaled_high(scale: float) -> float:
+        if scale == 1.0:
+            return high
+        return _crossings(sol.mach, scale * (excess + drag) - drag)[1]
     if c.engine_out is EngineOut.NONE:
         vmca = float("nan")
     elif model.variant.vmca_method == "closed_form":
@@ -175,6 +200,8 @@ def envelope_of(sol: ConditionSolution) -> SpeedEnvelope:
         stall_mach=stall, vmca_mach=vmca, min_level_mach=low, max_level_mach=high,
         max_level_capped=capped, speed_of_sound_mps=a,
         max_operating_mach=float(max_operating_mach(model, c.altitude_m)),
+        factor_max_level_mach=scaled_high(factor_scale),
+        assured_max_level_mach=scaled_high(assured_scale),
     )
 
 

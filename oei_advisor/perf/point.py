@@ -102,6 +102,8 @@ class PointAnalysis:
     trim_altitude_m: float = float("nan")     # where the trim applies (the level-off altitude
                                               # in a drift-down)
     solution: ConditionSolution | None = field(default=None, compare=False, repr=False)
+    assured_thrust_scale: float = 1.0         # the assured limits' thrust scale
+    assured_ceiling_m: float = float("nan")   # the ceiling at that scale
 
     @property
     def absolute_ceiling_m(self) -> float:
@@ -171,7 +173,9 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
                   perf_factor: float = 1.0, residual_climb_mps: float = 0.0,
                   bank_toward_live_engine_rad: float | None = None,
                   solution: ConditionSolution | None = None,
-                  headwind_mps: float = 0.0, delta_isa_k: float = 0.0) -> PointAnalysis:
+                  headwind_mps: float = 0.0, delta_isa_k: float = 0.0,
+                  factor_thrust_scale: float = 1.0,
+                  assured_thrust_scale: float = 1.0) -> PointAnalysis:
     """Envelope + ceiling/drift-down + both optima + trim + turn margins at one condition:
     one solve (:func:`oei_advisor.perf.solution.solve`, or the ``solution`` given), every
     figure read off it.
@@ -184,7 +188,10 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
     present altitude, or by
     default at the best-range Mach, or, when the altitude cannot be held, at the drift-down
     speed at the level-off altitude (another condition: its own one-point solve); the turn at
-    ``mach`` (default the best-range Mach).
+    ``mach`` (default the best-range Mach). The thrust scales
+    (:mod:`oei_advisor.perf.thrust_assurance`): the optima stay below the Vmax at
+    ``factor_thrust_scale``; the assured Vmax and ceiling (``assured_thrust_scale``) are read
+    beside the model's.
     """
     if solution is None:
         solution = solve(model, condition_for(
@@ -194,7 +201,7 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
             bank_toward_live_engine_rad=bank_toward_live_engine_rad, delta_isa_k=delta_isa_k))
     sol = solution
     cond = sol.condition
-    env = envelope_of(sol)
+    env = envelope_of(sol, factor_thrust_scale, assured_thrust_scale)
     ceiling = ceiling_of(sol)
     dd = drift_down_of(sol, ceiling)
     best_r = optimum_of(sol, Objective.RANGE, env, schedule, perf_factor, headwind_mps)
@@ -218,7 +225,8 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
     turn_mach = turn_mach if np.isfinite(turn_mach) else 0.45
     turn = turn_margins_of(sol, turn_mach)
     return PointAnalysis(cond.altitude_m, cond.mass_kg, cond.usable_fuel_kg, cond.engine_out,
-                         env, ceiling, dd, best_r, best_e, trim, turn, trim_alt, sol)
+                         env, ceiling, dd, best_r, best_e, trim, turn, trim_alt, sol,
+                         assured_thrust_scale, sol.assured_ceiling_m(assured_thrust_scale))
 
 
 def condition_for(model: PerformanceModel, altitude_m: float, mass_kg: float,

@@ -252,6 +252,24 @@ class ConditionSolution:
         h, margin, _ = self.levels
         return crossing_altitude(h, margin)
 
+    def assured_ceiling_m(self, thrust_scale: float) -> float:
+        """The ceiling at the condition's mass with the operative engines' thrust times
+        ``thrust_scale`` (:func:`ceiling_m`'s reading, one capability per scale)."""
+        if thrust_scale == 1.0:
+            return self.ceiling_m
+        memo = self.memo("assured_ceiling")
+        if thrust_scale not in memo:
+            c = self.condition
+            cap = altitude_capability(self.model, c.engine_out, self.policy_bank,
+                                      c.residual_climb_mps, c.delta_isa_k, thrust_scale)
+            if cap.mass_kg[0] <= c.mass_kg <= cap.mass_kg[-1]:
+                memo[thrust_scale] = cap.at(c.mass_kg)[0]
+            else:
+                h, margin, _ = _level_margins(self.model, c, self.policy_bank,
+                                              np.array([c.mass_kg]), thrust_scale)
+                memo[thrust_scale] = crossing_altitude(h, margin[0])
+        return memo[thrust_scale]
+
     def best_excess_mach_at(self, altitude_m: float) -> float:
         """The Mach of the best excess thrust at ``altitude_m`` (the drift-down speed when that
         is the ceiling)."""
@@ -316,10 +334,12 @@ class ConditionSolution:
 
 
 def _level_margins(model: PerformanceModel, c: FlightCondition, policy_bank: float,
-                   masses_kg: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                   masses_kg: np.ndarray, thrust_scale: float = 1.0
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per mass and level of the altitude grid: the best margin over Mach (excess thrust less
     the residual-climb force) and the Mach of the best excess thrust, refined by a parabola.
-    One vectorised solve over masses x levels x Mach."""
+    One vectorised solve over masses x levels x Mach; the thrust available times
+    ``thrust_scale`` (1: the model's)."""
     lo, hi = CEILING_SEARCH_M
     h = np.arange(lo, hi + 0.5 * CEILING_LEVEL_STEP_M, CEILING_LEVEL_STEP_M)
     oei = c.engine_out is not EngineOut.NONE
@@ -333,7 +353,8 @@ def _level_margins(model: PerformanceModel, c: FlightCondition, policy_bank: flo
     mach = m_lo + (model.variant.sweep_max_mach - m_lo) * frac
     f = model.forces(mach, atm, mass, c.engine_out, **policy_keywords(policy_bank, c.engine_out))
     n_live = model.operative_engines(c.engine_out)
-    excess = n_live * model.propulsion.available_thrust_n(mach, atm, oei) - f.drag_n
+    excess = thrust_scale * n_live * model.propulsion.available_thrust_n(mach, atm, oei) \
+        - f.drag_n
     shape = (masses_kg.size * h.size, CEILING_MACH_POINTS)
     best_excess, best_mach = _row_vertex(excess.reshape(shape), mach.reshape(shape))
     if c.residual_climb_mps == 0.0:
@@ -402,11 +423,14 @@ class AltitudeCapability:
 
 
 def altitude_capability(model: PerformanceModel, engine_out: EngineOut, policy_bank: float,
-                        residual_climb_mps: float, delta_isa_k: float) -> AltitudeCapability:
+                        residual_climb_mps: float, delta_isa_k: float,
+                        thrust_scale: float = 1.0) -> AltitudeCapability:
     """The aircraft's altitude capability (solved once per model and key, then cached on the
-    model): the ceiling does not depend on the present altitude, speed or fuel."""
+    model): the ceiling does not depend on the present altitude, speed or fuel.
+    ``thrust_scale``: the operative engines' thrust available times this (the assured
+    ceiling, :mod:`oei_advisor.perf.thrust_assurance`)."""
     key = (engine_out, None if math.isnan(policy_bank) else round(policy_bank, 9),
-           residual_climb_mps, delta_isa_k)
+           residual_climb_mps, delta_isa_k, thrust_scale)
     cache = model.caches.setdefault("altitude_capability", {})
     hit = cache.get(key)
     if hit is not None:
@@ -417,7 +441,7 @@ def altitude_capability(model: PerformanceModel, engine_out: EngineOut, policy_b
     masses = np.arange(lo, hi + 0.5 * CAPABILITY_MASS_STEP_KG, CAPABILITY_MASS_STEP_KG)
     cond = FlightCondition(0.0, lo, engine_out, residual_climb_mps=residual_climb_mps,
                            delta_isa_k=delta_isa_k)
-    h, margin, best_mach = _level_margins(model, cond, policy_bank, masses)
+    h, margin, best_mach = _level_margins(model, cond, policy_bank, masses, thrust_scale)
     ceilings = np.array([crossing_altitude(h, row) for row in margin])
     mach = np.array([np.interp(z, h, row) for z, row in zip(ceilings, best_mach, strict=True)])
     cap = AltitudeCapability(masses, ceilings, mach)
