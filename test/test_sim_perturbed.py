@@ -131,3 +131,22 @@ def test_drag_the_factor_sees_bounds_the_advised_speed(tmp_path) -> None:
     assert best <= 0.47, best
     assert _holds(draggy, h, best, mass), best
     assert a.speed.max_level_tas_mps <= 0.47 * float(isa(h).speed_of_sound_mps)
+
+
+def test_the_live_cache_keeps_the_perf_factors_limits_apart() -> None:
+    """One advisor, one condition (10,000 ft, 60 t, right engine out), the factor changed
+    from 1.00 to 1.0667 (the drag +6 % tail's): the cached analysis must not carry the first
+    factor's Vmax to the second. The expected value is the first, unclipped answer: the
+    second's best range must be lower (bounded by the smaller factor-as-drag Vmax)."""
+    from advisor_inputs import air, engines
+
+    from oei_advisor.advisor.core import Advisor, AdvisorConfig
+    adv = Advisor(AdvisorConfig(perf_factor_mode="fixed", perf_factor_value=1.0))
+    adv.update_air_data(air(100.0, alt_ft=10_000.0, mach=0.45), received_s=100.0)
+    adv.update_engine_state(engines(100.0, mass=60_000.0, fuel=8_000.0), received_s=100.0)
+    first = adv.compute(100.05).speed
+    adv.reconfigure(perf_factor_mode="fixed", perf_factor_value=1.0667)
+    second = adv.compute(100.06).speed
+    assert second.best_range.mach < first.best_range.mach - 0.005, (first.best_range.mach,
+                                                                     second.best_range.mach)
+    assert second.max_level_tas_mps < first.max_level_tas_mps

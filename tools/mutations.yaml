@@ -40,8 +40,8 @@
 
 - id: analysis-cache-ignores-headwind
   file: oei_advisor/advisor/core.py
-  find: "        key = (id(sol), round(air.mach / 0.005), self.config.schedule, headwind)"
-  replace: "        key = (id(sol), round(air.mach / 0.005), self.config.schedule, 0.0)"
+  find: "        key = (id(sol), round(air.mach / 0.005), self.config.schedule, headwind,"
+  replace: "        key = (id(sol), round(air.mach / 0.005), self.config.schedule, 0.0,"
   tests: [test/test_wind_patrol.py::test_the_live_advisors_cache_keeps_the_headwind_apart]
   why: best range over the ground depends on the headwind
 
@@ -254,3 +254,10 @@
   replace: "            if False]"
   tests: ["test/test_sim_perturbed.py::test_a_speed_a_weak_engine_cannot_hold_is_said"]
   why: an advised speed above the assured Vmax is said (reason and WARN)
+
+- id: analysis-cache-ignores-the-thrust-scales
+  file: oei_advisor/advisor/core.py
+  find: "        key = (id(sol), round(air.mach / 0.005), self.config.schedule, headwind,\n               *scales.values())"
+  replace: "        key = (id(sol), round(air.mach / 0.005), self.config.schedule, headwind)"
+  tests: ["test/test_sim_perturbed.py::test_the_live_cache_keeps_the_perf_factors_limits_apart"]
+  why: the optima depend on the perf factor's Vmax (the factor as drag)

@@ -4,8 +4,8 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 299899999857
   starting_time:
-    nanoseconds_since_epoch: 1797550600470841646
-  message_count: 19328
+    nanoseconds_since_epoch: 1797558150930390120
+  message_count: 19304
   topics_with_message_count:
   - topic_metadata:
       name: /air_data
@@ -116,7 +116,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 303
+    message_count: 297
   - topic_metadata:
       name: /advisor/trim
       type: oei_advisor_msgs/msg/TrimAdvisory
@@ -138,7 +138,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 303
+    message_count: 297
   - topic_metadata:
       name: /advisor/turn
       type: oei_advisor_msgs/msg/TurnAdvisory
@@ -160,7 +160,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 303
+    message_count: 297
   - topic_metadata:
       name: /diagnostics
       type: diagnostic_msgs/msg/DiagnosticArray
@@ -182,7 +182,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 302
+    message_count: 296
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -190,13 +190,13 @@ rosbag2_bagfile_information:
   files:
   - path: cruise_failure_10kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797550600470841646
+      nanoseconds_since_epoch: 1797558150930390120
     duration:
       nanoseconds: 299899999857
-    message_count: 19328
+    message_count: 19304
   custom_data:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '8'
+    dropped_before_clock: '1'
   ros_distro: jazzy

@@ -4,8 +4,8 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 239899999857
   starting_time:
-    nanoseconds_since_epoch: 1797550666780475140
-  message_count: 15463
+    nanoseconds_since_epoch: 1797558216356949091
+  message_count: 15465
   topics_with_message_count:
   - topic_metadata:
       name: /advisor/speed
@@ -116,7 +116,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 241
+    message_count: 243
   - topic_metadata:
       name: /engine_state
       type: oei_advisor_msgs/msg/EngineState
@@ -190,13 +190,13 @@ rosbag2_bagfile_information:
   files:
   - path: driftdown_20kft_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797550666780475140
+      nanoseconds_since_epoch: 1797558216356949091
     duration:
       nanoseconds: 239899999857
-    message_count: 15463
+    message_count: 15465
   custom_data:
     lost_samples: '0'
     out_of_order_samples: '0'
     lost_samples_by_topic: ''
-    dropped_before_clock: '5'
+    dropped_before_clock: '4'
   ros_distro: jazzy
