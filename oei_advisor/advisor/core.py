@@ -217,8 +217,8 @@ class Advisor:
                  headwind: float = 0.0) -> Advisories:
         """What if: the advisories for a condition the caller describes, by the same model and
         validity rules, on a probe advisor of its own: the live inputs, engine memory, perf
-        factor estimate and caches are not touched (the probe shares only the model, whose
-        solved tables are pure functions of the condition). The live perf factor is applied.
+        factor estimate and caches are not touched (the probe has a model of its own: it may
+        run on another thread). The live perf factor is applied.
         ``air.mach`` exactly 0: at the advised speed (computed, then evaluated there); any
         other Mach must be a Mach (rule A1), or the answer is INVALID: a NaN, an infinity or a
         negative number is a bad request, never "the advised speed"."""
@@ -251,12 +251,20 @@ class Advisor:
         return result
 
     def _probe_advisor(self) -> Advisor:
+        """The what-if advisor, with a model of its own: the node runs what-if work on a
+        thread of its own beside the live advice, and a model's solved caches are for one
+        thread (made on first use, about 0.1 s)."""
         probe = self._probe
         if probe is None:
-            probe = Advisor(self.config, self.aircraft, self.variant, self.cache_size,
-                            model=self.model)
+            probe = Advisor(self.config, self.aircraft, self.variant, self.cache_size)
             self._probe = probe
         return probe
+
+    @property
+    def what_if_model(self) -> PerformanceModel:
+        """The model of the what-if work (:meth:`evaluate`, and the node's patrol plans): not
+        the live advice's."""
+        return self._probe_advisor().model
 
     def reset_inputs(self) -> None:
         """Forget every input and what was learnt from them (not the solved caches, not the

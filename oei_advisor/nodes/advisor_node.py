@@ -29,6 +29,7 @@ from rcl_interfaces.msg import (
     ParameterDescriptor,
     SetParametersResult,
 )
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
@@ -59,6 +60,7 @@ from oei_advisor.ros.conversions import (
     wind_from_msg,
 )
 from oei_advisor.ros.input_cdr import CdrError, air_data_reader, engine_state_reader
+from oei_advisor.ros.qos_profiles import SERVICE_QOS
 
 # Latched advisories: a display that starts late gets the last one at once.
 ADVISORY_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
@@ -161,9 +163,15 @@ class AdvisorRuntime:
             self.create_subscription(EngineState, "engine_state", self._on_engine_state,
                                      INPUT_QOS, raw=True),
             self.create_subscription(Vector3Stamped, "wind", self._on_wind, INPUT_QOS)]
+        # the what-if work has a callback group of its own: on the multi-threaded executor
+        # (the default) it runs on its own thread, and a long patrol plan or a storm of
+        # requests never holds up the inputs, the timer or the watchdog (issue 24 item 2)
+        self._what_if_group = MutuallyExclusiveCallbackGroup()
         self._services_held = [
-            self.create_service(EvaluateCondition, "advisor/evaluate", self._on_evaluate),
-            self.create_service(PlanPatrol, "advisor/plan_patrol", self._on_plan_patrol)]
+            self.create_service(EvaluateCondition, "advisor/evaluate", self._on_evaluate,
+                                qos_profile=SERVICE_QOS, callback_group=self._what_if_group),
+            self.create_service(PlanPatrol, "advisor/plan_patrol", self._on_plan_patrol,
+                                qos_profile=SERVICE_QOS, callback_group=self._what_if_group)]
         self.timer = self.create_timer(1.0 / self.get_parameter("advisory_rate_hz").value,
                                        self._on_timer)
         # the watchdog runs on the steady clock: it fires even when sim time stands still
@@ -331,11 +339,13 @@ class AdvisorRuntime:
                      ) -> EvaluateCondition.Response:
         """What if (advisor/evaluate): the live advisories and perf factor are not touched."""
         now_s = self._now_s()
-        if not self.active:
+        # the what-if thread may run while a lifecycle cleanup tears the core down: one read
+        advisor = getattr(self, "advisor", None)
+        if not self.active or advisor is None:
             reason = "the advisor is inactive (lifecycle): what-if not evaluated"
             resp.speed, resp.trim, resp.turn, _ = invalid_msgs(reason, now_s, self.frame_id)
             return resp
-        engines = self.advisor.aircraft.propulsion.engine_count
+        engines = advisor.aircraft.propulsion.engine_count
         if len(req.engine_operative) != engines:
             # bounded by the aircraft before any work: a 10^6-element request held the node
             # (and the live advice) for seconds while it built and judged a million engines
@@ -345,8 +355,8 @@ class AdvisorRuntime:
             return resp
         try:
             objective = Objective(int(req.objective))
-            air, eng = what_if_inputs(req, now_s, self.advisor.aircraft.propulsion.engine_sides)
-            result = self.advisor.evaluate(air, eng, objective, float(req.headwind_mps))
+            air, eng = what_if_inputs(req, now_s, advisor.aircraft.propulsion.engine_sides)
+            result = advisor.evaluate(air, eng, objective, float(req.headwind_mps))
             resp.speed = advisory_speed_msg(result, self.frame_id)
             resp.trim, resp.turn = advisory_trim_turn_msgs(result, self.frame_id)
         except Exception as exc:      # a bad request is answered, never a crash
@@ -356,11 +366,12 @@ class AdvisorRuntime:
 
     def _on_plan_patrol(self, req: PlanPatrol.Request, resp: PlanPatrol.Response
                         ) -> PlanPatrol.Response:
-        if not self.active:
+        advisor = getattr(self, "advisor", None)
+        if not self.active or advisor is None:
             return fill_patrol_response(PatrolPlan(
                 False, "the advisor is inactive (lifecycle): patrol not planned"), resp)
         try:
-            plan = plan_patrol(self.advisor.model, patrol_request(req))
+            plan = plan_patrol(advisor.what_if_model, patrol_request(req))
         except Exception as exc:
             plan = PatrolPlan(False, f"patrol not planned: {type(exc).__name__}: {exc}")
         return fill_patrol_response(plan, resp)
@@ -510,13 +521,32 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--lifecycle", action="store_true",
                         help="run as a managed (lifecycle) node: it starts unconfigured and "
                         "publishes only once configured and activated")
-    parser.add_argument("--executor", choices=("single", "events"), default="single",
-                        help="rclpy executor: the SingleThreadedExecutor, or rclpy's "
-                        "experimental EventsExecutor (lower dispatch overhead)")
+    parser.add_argument("--executor", choices=("threads", "single", "events"),
+                        default="threads",
+                        help="rclpy executor: 'threads', the MultiThreadedExecutor with two "
+                        "threads (the live advice on one, the what-if services on the other); "
+                        "'single', the SingleThreadedExecutor, or 'events', rclpy's "
+                        "experimental EventsExecutor (lower dispatch overhead): one thread, "
+                        "where a long service request delays the live advice")
     args = parser.parse_args(own)
-    spin = spin_events if args.executor == "events" else rclpy.spin
+    spin = {"threads": spin_threads, "single": rclpy.spin, "events": spin_events}[
+        args.executor]
     cls = LifecycleAdvisorNode if args.lifecycle else AdvisorNode
     return run_node("oei-advisor-node", full, cls, spin, (AircraftDataError, ValueError))
+
+
+def spin_threads(node: Node) -> None:
+    """Spin on a MultiThreadedExecutor of two threads: the node's default callback group
+    (inputs, timers, parameters: mutually exclusive, so the core sees one caller) on one, the
+    what-if group on the other."""
+    from rclpy.executors import MultiThreadedExecutor
+
+    executor = MultiThreadedExecutor(num_threads=2, context=node.context)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    finally:
+        executor.shutdown()
 
 
 def spin_events(node: Node) -> None:

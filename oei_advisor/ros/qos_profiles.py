@@ -30,3 +30,11 @@ def to_rclpy(profile: OfferedQos) -> Any:
         else ReliabilityPolicy.RELIABLE,
         durability=DurabilityPolicy.TRANSIENT_LOCAL if profile.latched else
         DurabilityPolicy.VOLATILE)
+
+# The what-if services: rclpy's default keeps 10 requests, so an 11th sent while the node
+# works on the others is dropped, and its caller waits for ever (found with 16 in flight).
+# 64 queued requests; a client sending more at once should give its own QoS the same depth.
+SERVICE_QUEUE_DEPTH = 64
+SERVICE_QOS = QoSProfile(depth=SERVICE_QUEUE_DEPTH, history=HistoryPolicy.KEEP_LAST,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
