@@ -275,3 +275,10 @@
   replace: "SERVICE_QUEUE_DEPTH = 10"
   tests: ["test/test_service_storm.py"]
   why: requests queued beyond rclpy's default depth of 10 are dropped, their callers wait for ever
+
+- id: bag-salvage-never-tried
+  file: oei_advisor/bag/reader.py
+  find: "        if alt is not None and alt.messages > report.messages:"
+  replace: "        if False:"
+  tests: ["test/test_bag_salvage.py"]
+  why: a damaged chunk costs only its own messages (the summary's chunk index)

@@ -3,16 +3,23 @@ complete records it finds, and says where and why it stopped."""
 
 from __future__ import annotations
 
+import io
 import struct
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import yaml
+from mcap.data_stream import ReadDataStream
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
-from mcap.records import Channel, Chunk, Footer, Message, Metadata, Schema
-from mcap.stream_reader import StreamReader, breakup_chunk
+from mcap.records import Channel, Chunk, Footer, Message, Metadata, Opcode, Schema
+from mcap.stream_reader import (
+    CRCValidationError,
+    StreamReader,
+    breakup_chunk,
+    get_chunk_data_stream,
+)
 from zstandard import ZstdError
 
 from oei_advisor.bag.qos import OfferedQos, parse_profiles
@@ -88,7 +95,26 @@ def bag_files(path: str | Path) -> list[Path]:
 
 
 def scan_file(path: Path, messages: list[BagMessage] | None = None) -> FileReport:
-    """Scan one MCAP file record by record; collect messages into ``messages``."""
+    """Scan one MCAP file record by record; collect messages into ``messages``. Where the
+    scan stops on damage and the file's summary is readable, the chunks are read again one by
+    one through the summary's chunk index (what mcap's indexed reader does), each on its own:
+    a damaged chunk costs only its own messages; the more complete reading is kept, and the
+    report says which, and why."""
+    got: list[BagMessage] = []
+    report = _scan_linear(path, got)
+    if report.error:
+        indexed: list[BagMessage] = []
+        alt = _scan_indexed(path, indexed)
+        if alt is not None and alt.messages > report.messages:
+            alt.error = (f"{report.error}; read through the summary's chunk index instead"
+                         + (f" ({alt.error})" if alt.error else ""))
+            report, got = alt, indexed
+    if messages is not None:
+        messages.extend(got)
+    return report
+
+
+def _scan_linear(path: Path, messages: list[BagMessage] | None) -> FileReport:
     report = FileReport(str(path))
     try:
         with open(path, "rb") as f:
@@ -110,6 +136,80 @@ def scan_file(path: Path, messages: list[BagMessage] | None = None) -> FileRepor
     if not report.complete and not report.error:
         report.error = "file ends without a footer (truncated)"
     return report
+
+
+def _scan_indexed(path: Path, messages: list[BagMessage]) -> FileReport | None:
+    """Every chunk the summary indexes, read at its offset with the index's length and
+    compression (so a flipped length, opcode or compression string in the chunk's own header
+    does not matter); a chunk whose CRC disagrees is kept when it decompresses and parses
+    (said in the report); records are kept up to a damaged one. None without a summary."""
+    try:
+        with open(path, "rb") as f:
+            summary = make_reader(f).get_summary()
+    except (McapError, EOFError, ValueError, OSError, struct.error, ZstdError, KeyError):
+        return None
+    if summary is None or not summary.chunk_indexes:
+        return None
+    report = FileReport(str(path), complete=True)
+    for schema in summary.schemas.values():
+        _take(schema, report, None)
+    for channel in summary.channels.values():
+        _take(channel, report, None)
+    lost, unverified = 0, 0
+    with open(path, "rb") as f:
+        for index in summary.chunk_indexes:
+            try:
+                records, crc_ok = _chunk_records(f, index)
+            except (McapError, EOFError, ValueError, OSError, struct.error, ZstdError,
+                    KeyError, BagError):
+                lost += 1
+                continue
+            unverified += not crc_ok
+            report.chunks += 1
+            for record in records:
+                try:
+                    _take(record, report, messages)
+                except BagError:
+                    continue
+    notes = [f"{lost} of {len(summary.chunk_indexes)} chunk(s) unreadable"] if lost else []
+    if unverified:
+        notes.append(f"{unverified} chunk(s) kept whose CRC disagrees")
+    report.error = "; ".join(notes)
+    return report
+
+
+def _chunk_records(f, index) -> tuple[list[object], bool]:
+    """The records of the chunk at ``index``, and whether its CRC agrees."""
+    f.seek(index.chunk_start_offset + 9)                  # past the opcode and length
+    body = f.read(index.chunk_length - 9)
+    if len(body) < index.chunk_length - 9:
+        raise BagError("chunk cut short")
+    chunk = Chunk.read(ReadDataStream(io.BytesIO(body)))
+    if chunk.compression != index.compression:
+        chunk = replace(chunk, compression=index.compression)
+    crc_ok = True
+    try:
+        get_chunk_data_stream(chunk, validate_crc=True)
+    except CRCValidationError:
+        crc_ok = False
+    stream, length = get_chunk_data_stream(chunk, validate_crc=False)
+    records: list[object] = []
+    try:
+        while stream.count < length:
+            opcode, size = stream.read1(), stream.read8()
+            if size > length - stream.count:
+                break                                      # a record length past the chunk
+            if opcode == Opcode.MESSAGE:
+                records.append(Message.read(stream, size))
+            elif opcode == Opcode.CHANNEL:
+                records.append(Channel.read(stream))
+            elif opcode == Opcode.SCHEMA:
+                records.append(Schema.read(stream))
+            else:
+                stream.read(size)
+    except (struct.error, EOFError, ValueError, UnicodeDecodeError):
+        pass                                               # the records before it stand
+    return records, crc_ok
 
 
 def _take(record: object, report: FileReport, messages: list[BagMessage] | None) -> None:

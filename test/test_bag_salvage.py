@@ -1,0 +1,64 @@
+"""Issue 24 item 9: the bag tools read what mcap reads. One flipped byte in the first chunk's
+header (its CRC, its opcode, its compression string) stopped our linear scan at the first
+chunk: `check` reported 0 readable messages and `recover` refused, where mcap's indexed
+reader reads every message. The reference count is mcap's own indexed reader (an independent
+reader), on the damaged file itself."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+from mcap.reader import make_reader
+from ros_harness import VENV_BIN
+
+from oei_advisor.bag.reader import read_bag
+
+SAMPLE = Path(__file__).resolve().parents[1] / "bags" / "oei_loiter" / "oei_loiter_0.mcap"
+# the chunk record: opcode (1), length (8), then start, end, uncompressed size (8 each), the
+# uncompressed CRC (4), the compression string (4-byte length, then the text) - MCAP spec
+CONTENT = 9
+FLIPS = {
+    "crc": lambda off: (off + CONTENT + 24, 0x01),
+    "opcode": lambda off: (off, 0x79),
+    "compression": lambda off: (off + CONTENT + 32, 0x02),     # "zstd" -> "xstd"
+}
+
+
+def _mcap_indexed_count(path: Path) -> int:
+    n = 0
+    with open(path, "rb") as f:
+        for _ in make_reader(f).iter_messages():
+            n += 1
+    return n
+
+
+@pytest.fixture(scope="module")
+def first_chunk_offset() -> int:
+    with open(SAMPLE, "rb") as f:
+        return make_reader(f).get_summary().chunk_indexes[0].chunk_start_offset
+
+
+@pytest.mark.parametrize("what", list(FLIPS))
+def test_a_flipped_chunk_header_loses_nothing_mcap_reads(what, first_chunk_offset,
+                                                         tmp_path) -> None:
+    data = bytearray(SAMPLE.read_bytes())
+    at, mask = FLIPS[what](first_chunk_offset)
+    data[at] ^= mask
+    damaged = tmp_path / "damaged.mcap"
+    damaged.write_bytes(bytes(data))
+    reference = _mcap_indexed_count(damaged)
+    assert reference > 40_000                      # mcap reads (nearly) all of it
+    bag = read_bag(damaged)
+    assert len(bag.messages) >= reference
+    assert not bag.intact and "chunk index" in bag.files[0].error
+    check = subprocess.run([str(VENV_BIN / "oei-bag"), "check", str(damaged)],
+                           capture_output=True, text=True, timeout=120)
+    assert check.returncode == 1 and "DAMAGED" in check.stdout, check.stdout + check.stderr
+    out = tmp_path / "recovered"
+    rec = subprocess.run([str(VENV_BIN / "oei-bag"), "recover", str(damaged), str(out)],
+                         capture_output=True, text=True, timeout=120)
+    assert rec.returncode == 0, rec.stdout + rec.stderr
+    recovered = sum(_mcap_indexed_count(p) for p in out.glob("*.mcap"))
+    assert recovered >= 0.99 * reference, (recovered, reference)
