@@ -62,3 +62,25 @@ def test_a_flipped_chunk_header_loses_nothing_mcap_reads(what, first_chunk_offse
     assert rec.returncode == 0, rec.stdout + rec.stderr
     recovered = sum(_mcap_indexed_count(p) for p in out.glob("*.mcap"))
     assert recovered >= 0.99 * reference, (recovered, reference)
+
+
+def test_a_flipped_summary_offset_is_damage(tmp_path) -> None:
+    """One bit of the footer's summary_start: every record still scans, but mcap's seeking
+    reader refuses the file (the reference: mcap itself). `check` said "intact"; now it says
+    DAMAGED and exits 1, and `recover` writes a file mcap reads whole."""
+    data = bytearray(SAMPLE.read_bytes())
+    footer = len(data) - 8 - (1 + 8 + 8 + 8 + 4)        # opcode, length, 2 offsets, CRC
+    data[footer + 9 + 2] ^= 0x01
+    damaged = tmp_path / "damaged.mcap"
+    damaged.write_bytes(bytes(data))
+    with pytest.raises(Exception), open(damaged, "rb") as f:   # noqa: B017
+        make_reader(f).get_summary()
+    check = subprocess.run([str(VENV_BIN / "oei-bag"), "check", str(damaged)],
+                           capture_output=True, text=True, timeout=120)
+    assert check.returncode == 1 and "summary section" in check.stdout, check.stdout
+    out = tmp_path / "recovered"
+    rec = subprocess.run([str(VENV_BIN / "oei-bag"), "recover", str(damaged), str(out)],
+                         capture_output=True, text=True, timeout=120)
+    assert rec.returncode == 0, rec.stdout + rec.stderr
+    original = _mcap_indexed_count(SAMPLE)
+    assert sum(_mcap_indexed_count(p) for p in out.glob("*.mcap")) == original

@@ -282,3 +282,10 @@
   replace: "        if False:"
   tests: ["test/test_bag_salvage.py"]
   why: a damaged chunk costs only its own messages (the summary's chunk index)
+
+- id: summary-never-checked
+  file: oei_advisor/bag/reader.py
+  find: "        report.error = _summary_problem(path)"
+  replace: "        report.error = \"\""
+  tests: ["test/test_bag_salvage.py::test_a_flipped_summary_offset_is_damage"]
+  why: a summary a seeking reader refuses is damage, whatever the linear scan reads

@@ -102,6 +102,8 @@ def scan_file(path: Path, messages: list[BagMessage] | None = None) -> FileRepor
     report says which, and why."""
     got: list[BagMessage] = []
     report = _scan_linear(path, got)
+    if not report.error:
+        report.error = _summary_problem(path)
     if report.error:
         indexed: list[BagMessage] = []
         alt = _scan_indexed(path, indexed)
@@ -136,6 +138,18 @@ def _scan_linear(path: Path, messages: list[BagMessage] | None) -> FileReport:
     if not report.complete and not report.error:
         report.error = "file ends without a footer (truncated)"
     return report
+
+
+def _summary_problem(path: Path) -> str:
+    """Why the summary section of a file that scans clean cannot be read by a reader that
+    seeks (mcap's, rosbags'), e.g. a footer whose offsets point elsewhere; "" when it can."""
+    try:
+        with open(path, "rb") as f:
+            make_reader(f).get_summary()
+    except (McapError, EOFError, ValueError, OSError, struct.error, ZstdError, KeyError) as exc:
+        return (f"the summary section cannot be read ({type(exc).__name__}): readers that "
+                f"seek (mcap, rosbags) refuse this file; recover rewrites it")
+    return ""
 
 
 def _scan_indexed(path: Path, messages: list[BagMessage]) -> FileReport | None:
