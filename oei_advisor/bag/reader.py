@@ -147,9 +147,21 @@ def _summary_problem(path: Path) -> str:
         with open(path, "rb") as f:
             make_reader(f).get_summary()
     except (McapError, EOFError, ValueError, OSError, struct.error, ZstdError, KeyError) as exc:
-        return (f"the summary section cannot be read ({type(exc).__name__}): readers that "
-                f"seek (mcap, rosbags) refuse this file; recover rewrites it")
+        return (f"the end of the file (footer, summary) cannot be read ({type(exc).__name__}): "
+                f"truncated, or damaged; readers that seek (mcap, rosbags) refuse it; recover "
+                f"rewrites it")
     return ""
+
+
+def footer_problems(path: str | Path) -> list[str]:
+    """Per file of the bag, why its end cannot be read (no footer: truncated, or a summary a
+    seeking reader refuses), without scanning it: a quick check for the tools that stream."""
+    out = []
+    for file in bag_files(path):
+        problem = _summary_problem(file)
+        if problem:
+            out.append(f"{file.name}: {problem}")
+    return out
 
 
 def _scan_indexed(path: Path, messages: list[BagMessage]) -> FileReport | None:
@@ -299,7 +311,7 @@ def _stream_file(file: Path, topics: set[str]) -> Iterator[BagMessage]:
         try:
             reader = make_reader(f)
             summary = reader.get_summary()
-        except (McapError, EOFError, ValueError, struct.error, ZstdError):
+        except (McapError, EOFError, ValueError, OSError, struct.error, ZstdError):
             summary = None
         if summary is None or not summary.chunk_indexes:
             yield from _scanned(file, topics)

@@ -27,7 +27,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from oei_advisor.cli.mission import run_mission
-from oei_advisor.sim.scenario import load_scenario
+from oei_advisor.sim.scenario import ScenarioError, load_scenario
 from oei_advisor.units import FT_TO_M, KT_TO_MPS
 
 KT = KT_TO_MPS
@@ -198,13 +198,17 @@ def main(argv: list[str] | None = None) -> int:
     from oei_advisor.report.mission_report import summary_rows, write_report
     from oei_advisor.ros.mission_bag import analyse
 
+    try:                       # before anything is written: a bad scenario costs nothing
+        scenario = load_scenario(args.scenario)
+    except ScenarioError as exc:
+        print(f"oei-demo: {exc}", file=sys.stderr)
+        return 2
     console = Console()
     out = Path(args.out)
     if out.exists():
         shutil.rmtree(out)
     out.mkdir(parents=True)
     bag = out / "mission_bag"
-    scenario = load_scenario(args.scenario)
     console.print(f"[bold]oei-demo[/]: scenario '{scenario.name}', {scenario.end_s:.0f} s sim "
                   f"time at {args.rtf:g}x; bag -> {bag}")
     extra = {"foxglove": ["oei-foxglove", "--ros-args", "-p", f"port:={FOXGLOVE_PORT}",

@@ -18,6 +18,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from oei_advisor.sim.scenario import ScenarioError, load_scenario
+
 # /clock is not recorded: the player regenerates it from the log times (oei-play --clock)
 RECORDED_TOPICS = ("/air_data", "/engine_state", "/sim/control_surfaces", "/advisor/speed",
                    "/advisor/trim", "/advisor/turn", "/diagnostics", "/sim/scenario_origin")
@@ -141,6 +143,11 @@ def main(argv: list[str] | None = None) -> int:
                    help="A sim bridge parameter, NAME:=VALUE, e.g. publish_rate_hz:=20.0 "
                         "(repeatable).")
     args = p.parse_args(argv)
+    try:                     # the scenario is checked before any process starts
+        load_scenario(args.scenario)
+    except ScenarioError as exc:
+        print(f"oei-mission: {exc}", file=sys.stderr)
+        return 2
     codes = run_mission(args.scenario, args.output, args.rtf, args.param, args.bridge_param)
     print(f"oei-mission: {args.scenario} -> {args.output}: exit codes {codes}")
     print(f"oei-mission: {input_completeness(args.output)}")

@@ -16,7 +16,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from oei_advisor.bag.reader import BagError, bag_files
+from oei_advisor.bag.reader import BagError, bag_files, footer_problems
 from oei_advisor.ros.mission_bag import TOPICS
 
 
@@ -49,6 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if not bag_files(args.bag):
             raise BagError(f"{args.bag}: no MCAP file")
+        damage = footer_problems(args.bag)
         from oei_advisor.report.mission_report import summary_rows, write_report
         from oei_advisor.ros.mission_bag import analyse_mission, load_mission
 
@@ -61,11 +62,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"oei-report: {args.bag}: cannot analyse: {exc}", file=sys.stderr)
         return 1
     title = args.title or f"Mission report: {Path(args.bag).name}"
+    if damage:
+        # what can be read is reported, and the verdict says the bag is not whole
+        title += " (DAMAGED BAG: the readable part only)"
+        print(f"oei-report: the bag is damaged, the report covers what can be read: "
+              f"{'; '.join(damage)}")
     page = write_report(summary, args.out, title)
     for k, v in summary_rows(summary)[:6]:
         print(f"{k}: {v}")
     print(f"report: {page}")
-    return 0
+    return 1 if damage else 0
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import rclpy
@@ -36,10 +37,16 @@ def node_parser(prog: str, description: str, parameters: dict[str, tuple[Any, st
 
 def split_args(argv: list[str] | None) -> tuple[list[str], list[str]]:
     """(the program's own arguments, the full argv for rclpy.init)."""
+    from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+
     full = list(sys.argv if argv is None else argv)
     if not full:
         full = ["node"]
-    return remove_ros_args(args=full)[1:], full
+    try:
+        return remove_ros_args(args=full)[1:], full
+    except _rclpy.RCLInvalidROSArgsError as exc:
+        # a malformed --params-file, remap, namespace or log level: rcl's own words, one line
+        raise SystemExit(one_line(Path(full[0]).name, exc)) from None
 
 
 def run_node(prog: str, argv: list[str], make: Callable[[], Any],
@@ -48,8 +55,12 @@ def run_node(prog: str, argv: list[str], make: Callable[[], Any],
     cleanly; a start-up error in ``errors`` is one line and exit code 2."""
     from rclpy.exceptions import ParameterException
     from rclpy.executors import ExternalShutdownException
+    from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 
-    rclpy.init(args=argv)
+    try:
+        rclpy.init(args=argv)
+    except _rclpy.RCLInvalidROSArgsError as exc:
+        return one_line(prog, exc)
     node = None
     try:
         node = make()

@@ -204,6 +204,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(own)
     if not args.topics and not args.all:
         parser.error("give topics to record, or --all")
+    from rclpy.validate_full_topic_name import validate_full_topic_name
+
+    for topic in args.topics:
+        try:
+            validate_full_topic_name(topic if topic.startswith("/") else "/" + topic)
+        except Exception as exc:          # rclpy's InvalidTopicNameException, with the rule
+            parser.error(f"{topic!r} is not a topic name: {' '.join(str(exc).split())}")
     if args.max_bytes < 0:
         parser.error(f"--max-bytes must be >= 0 (0: never split), not {args.max_bytes}")
     if not (math.isfinite(args.max_duration) and args.max_duration >= 0):

@@ -79,7 +79,11 @@ def _number(value: Any, where: str) -> float:
     """A finite number (a bool, a list, a string or NaN is not one)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ScenarioError(f"{where}: expected a number, got {value!r}")
-    number = float(value)
+    try:
+        number = float(value)
+    except OverflowError:                 # an integer of hundreds of digits
+        raise ScenarioError(f"{where}: {str(value)[:12]}... is too large to be a number here")\
+            from None
     if not math.isfinite(number):
         raise ScenarioError(f"{where}: expected a finite number, got {value!r}")
     return number

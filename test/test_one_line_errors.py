@@ -1,0 +1,71 @@
+"""Issue 24 item 10: one line where a traceback or a hang was. Each case was found by the
+attack campaign (or by trying it after): a malformed ROS argument to any node, a topic name
+that is not one, a scenario that is a device or holds a 400-digit number, a report on a bag
+of 8 bytes or a quarter of one. Expected: an exit code of 1 or 2, no "Traceback", and for the
+truncated bag a verdict that says so (not "complete")."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+from ros_harness import VENV_BIN
+
+ROOT = Path(__file__).resolve().parents[1]
+SAMPLE = ROOT / "bags" / "oei_loiter" / "oei_loiter_0.mcap"
+
+
+def _run(*cmd: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([str(VENV_BIN / cmd[0]), *cmd[1:]], capture_output=True, text=True,
+                          timeout=60, cwd=cwd)
+
+
+def _one_line(p: subprocess.CompletedProcess, code: int) -> str:
+    text = p.stdout + p.stderr
+    assert "Traceback" not in text, text
+    assert p.returncode == code, (p.returncode, text)
+    return text
+
+
+@pytest.mark.parametrize("ros_args", [["--params-file", "bad.yaml"], ["-r", "::=::"],
+                                      ["-r", "__ns:=bad//ns"], ["--log-level", "nonsense"]])
+def test_a_malformed_ros_argument_is_one_line(ros_args, tmp_path) -> None:
+    (tmp_path / "bad.yaml").write_text("x: [1\n")
+    text = _one_line(_run("oei-advisor-node", "--ros-args", *ros_args, cwd=tmp_path), 2)
+    assert "cannot start" in text
+
+
+@pytest.mark.parametrize("script", ["oei-sim-bridge", "oei-record", "oei-play",
+                                    "oei-foxglove"])
+def test_every_node_refuses_a_bad_remap_in_one_line(script) -> None:
+    _one_line(_run(script, "--ros-args", "-r", "::=::"), 2)
+
+
+def test_a_topic_name_that_is_not_one_is_refused(tmp_path) -> None:
+    text = _one_line(_run("oei-record", "-o", str(tmp_path / "b"), "bad!!topic"), 2)
+    assert "not a topic name" in text
+
+
+@pytest.mark.parametrize("script", ["oei-demo", "oei-mission"])
+def test_a_scenario_that_is_not_one_is_refused(script, tmp_path) -> None:
+    huge = (ROOT / "scenarios" / "demo_short.yaml").read_text().replace(
+        "altitude_ft: 10000", "altitude_ft: 1" + "0" * 400, 1)
+    (tmp_path / "huge.yaml").write_text(huge)
+    for scenario in ("/dev/zero", str(tmp_path / "huge.yaml")):
+        args = ["--scenario", scenario, "--out", str(tmp_path / "o")] if script == "oei-demo" \
+            else [scenario, "-o", str(tmp_path / "o")]
+        text = _one_line(_run(script, *args), 2)
+        assert "not a regular file" in text or "too large" in text
+
+
+def test_a_report_on_a_broken_bag_says_so(tmp_path) -> None:
+    data = SAMPLE.read_bytes()
+    (tmp_path / "eight.mcap").write_bytes(data[:8])
+    (tmp_path / "quarter.mcap").write_bytes(data[:len(data) // 4])
+    p = _run("oei-report", str(tmp_path / "eight.mcap"), "-o", str(tmp_path / "r1"))
+    assert "Traceback" not in p.stdout + p.stderr and p.returncode in (1, 2)
+    text = _one_line(_run("oei-report", str(tmp_path / "quarter.mcap"), "-o",
+                          str(tmp_path / "r2")), 1)
+    assert "damaged" in text
+    assert "DAMAGED BAG" in (tmp_path / "r2" / "report.md").read_text()
