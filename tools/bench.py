@@ -13,6 +13,8 @@
               that completed it; the ping goes half a period after the inputs, so that the
               reference hop and the advisory do not queue behind each other on 2 cores
   latency_on_input   the same with publish_on_input (an advisory per input sample)
+  latency_events, latency_threads   on_input with the node's EventsExecutor, and with its
+              default MultiThreadedExecutor (--executor threads; the others run "single")
   bridge      the sim bridge's speed in x real time while it publishes at 50 Hz
   recorder    recorder throughput (small messages flat out; 10 topics x 100 Hz) and loss,
               beside a bare rclpy raw subscriber flooded the same way (the ceiling)
@@ -282,9 +284,10 @@ def bench_latency(seconds: float, on_input: bool = False, executor: str = "singl
     a = np.array(adv_lat) * 1e3
     h = np.array(hop_lat) * 1e3
     mode = ("on each input" if on_input else "50 Hz timer") + \
-        (", EventsExecutor" if executor == "events" else "")
+        {"events": ", EventsExecutor", "threads": ", MultiThreadedExecutor"}.get(executor, "")
     prefix = {(True, "single"): "latency", (False, "single"): "latency_timer",
-              (True, "events"): "latency_events"}[(on_input, executor)]
+              (True, "events"): "latency_events",
+              (True, "threads"): "latency_threads"}[(on_input, executor)]
     hop_prefix = "hop" if prefix == "latency" else f"{prefix}_hop"
     report(f"latency: input -> advisory receipt ({seconds:.0f} s, 50 Hz in, {mode})",
            f"p50 {np.median(a):.2f} ms, p99 {np.percentile(a, 99):.2f} ms"
@@ -561,6 +564,7 @@ def main() -> int:
                "latency": lambda: bench_latency(args.seconds),
                "latency_on_input": lambda: bench_latency(args.seconds, on_input=True),
                "latency_events": lambda: bench_latency(args.seconds, True, "events"),
+               "latency_threads": lambda: bench_latency(args.seconds, True, "threads"),
                "bridge": bench_bridge, "recorder": bench_recorder, "replay": bench_replay,
                "player": bench_player, "player_timing": bench_player_timing,
                "writer": bench_writer, "fuzz": bench_fuzz, "services": bench_services}
