@@ -69,3 +69,36 @@ def test_a_report_on_a_broken_bag_says_so(tmp_path) -> None:
                           str(tmp_path / "r2")), 1)
     assert "damaged" in text
     assert "DAMAGED BAG" in (tmp_path / "r2" / "report.md").read_text()
+
+
+def _foreign_bag(path: Path, type_name: str, text: bytes) -> None:
+    """A bag written by mcap's own writer (not ours) with the schema given."""
+    from mcap.writer import Writer
+
+    with open(path, "wb") as f:
+        w = Writer(f)
+        w.start(profile="ros2")
+        sid = w.register_schema(name=type_name, encoding="ros2msg", data=text)
+        cid = w.register_channel(topic="/air_data", message_encoding="cdr", schema_id=sid)
+        for i in range(10):
+            w.add_message(cid, log_time=i * 10**8, data=b"\x00\x01\x00\x00" + bytes(40),
+                          publish_time=i * 10**8)
+        w.finish()
+
+
+@pytest.mark.parametrize("type_name,text", [
+    ("oei_advisor_msgs/msg/AirData", b"this is { not a msg ]] definition"),
+    ("NotAType", b"float64 x\n")])
+def test_a_bag_with_a_definition_that_does_not_decode_is_one_line(type_name, text,
+                                                                  tmp_path) -> None:
+    bag = tmp_path / "foreign.mcap"
+    _foreign_bag(bag, type_name, text)
+    for cmd in (["oei-bag", "replay", str(bag), "--check"],
+                ["oei-report", str(bag), "-o", str(tmp_path / "r")]):
+        assert "cannot be decoded" in _one_line(_run(*cmd), 2)
+    rec = _run("oei-bag", "recover", str(bag), str(tmp_path / "rec"))
+    assert "Traceback" not in rec.stdout + rec.stderr
+    if type_name == "NotAType":            # no type rosbag2 could play back: said, refused
+        assert rec.returncode == 2 and "pkg/msg/Type" in rec.stderr
+    else:
+        assert rec.returncode == 0

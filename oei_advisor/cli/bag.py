@@ -60,14 +60,23 @@ def cmd_recover(args: argparse.Namespace) -> int:
     bag = read_bag(args.bag)
     if not bag.messages:
         raise BagError(f"{args.bag}: no readable message to recover")
+    skipped: dict[str, str] = {}
     with BagWriter(args.out) as out:
         for topic, info in bag.channels.items():
-            out.add_topic(topic, info.type_name, info.qos)
-        for m in bag.messages:
+            try:
+                out.add_topic(topic, info.type_name, info.qos)
+            except ValueError as exc:     # a type name rosbag2 could not play back
+                skipped[topic] = str(exc)
+        kept = [m for m in bag.messages if m.topic not in skipped]
+        for m in kept:
             out.write(m.topic, m.data, m.log_time_ns, m.publish_time_ns)
-    print(f"recovered {len(bag.messages)} message(s) on {len(bag.channels)} topic(s) into "
-          f"{args.out}")
-    return 0
+    for topic, why in skipped.items():
+        print(f"oei-bag recover: skipped {topic}: {why}", file=sys.stderr)
+    if not kept:
+        raise BagError(f"{args.bag}: no topic that can be recovered")
+    print(f"recovered {len(kept)} message(s) on {len(bag.channels) - len(skipped)} topic(s) "
+          f"into {args.out}" + (f"; {len(skipped)} topic(s) skipped" if skipped else ""))
+    return 1 if skipped else 0
 
 
 DIFF_LINES = 50       # differences listed by replay --check (the count says how many in all)

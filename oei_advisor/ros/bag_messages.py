@@ -10,14 +10,16 @@ deserialise at all. The objects have the same field names as the rclpy messages.
 
 from __future__ import annotations
 
+import struct
 from pathlib import Path
 from typing import Any
 
 from mcap.reader import make_reader
-from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+from rosbags.serde import SerdeError
+from rosbags.typesys import Stores, TypesysError, get_types_from_msg, get_typestore
 
 from oei_advisor.bag.msgdefs import SEPARATOR as DEFINITION_SEPARATOR
-from oei_advisor.bag.reader import bag_files, scan_file, stream_topics
+from oei_advisor.bag.reader import BagError, bag_files, scan_file, stream_topics
 
 SEPARATOR = f"\n{DEFINITION_SEPARATOR}\n"
 
@@ -28,26 +30,51 @@ def _interface_name(header: str) -> str:
     return name if "/msg/" in name else name.replace("/", "/msg/", 1)
 
 
-def typestore_from(texts: dict[str, str]) -> Any:
-    """A type store holding these full definitions ({type name: ros2msg text})."""
+class BagTypes:
+    """The bag's own message definitions (a rosbags type store): a message its definition
+    cannot decode is a :class:`BagError` naming the type, never a traceback."""
+
+    def __init__(self, store: Any) -> None:
+        self._store = store
+
+    def deserialize_cdr(self, data: bytes, type_name: str) -> Any:
+        try:
+            return self._store.deserialize_cdr(data, type_name)
+        except (KeyError, SerdeError, TypesysError, struct.error, IndexError, ValueError,
+                UnicodeDecodeError) as exc:
+            raise BagError(f"a {type_name!r} message cannot be decoded with the bag's own "
+                           f"definition ({type(exc).__name__}: {exc})") from None
+
+
+def typestore_from(texts: dict[str, str]) -> BagTypes:
+    """A type store holding these full definitions ({type name: ros2msg text}); a definition
+    that does not parse is a :class:`BagError` naming its type."""
     store = get_typestore(Stores.ROS2_JAZZY)
     types: dict = {}
     for name, text in texts.items():
         if not text:
             continue
-        main, *dependencies = text.split(SEPARATOR)
-        types.update(get_types_from_msg(main, name))
-        for section in dependencies:
-            header, _, body = section.partition("\n")
-            dep = _interface_name(header)
-            types.setdefault(dep, get_types_from_msg(body, dep)[dep])
+        try:
+            main, *dependencies = text.split(SEPARATOR)
+            types.update(get_types_from_msg(main, name))
+            for section in dependencies:
+                header, _, body = section.partition("\n")
+                dep = _interface_name(header)
+                types.setdefault(dep, get_types_from_msg(body, dep)[dep])
+        except (TypesysError, KeyError, ValueError, IndexError) as exc:
+            raise BagError(f"the bag's definition of {name!r} does not parse "
+                           f"({type(exc).__name__}: {' '.join(str(exc).split())[:200]})") \
+                from None
     standard = set(store.fielddefs)
-    store.register({k: v for k, v in types.items() if k not in standard or
-                    k.startswith("oei_advisor_msgs/")})
-    return store
+    try:
+        store.register({k: v for k, v in types.items() if k not in standard or
+                        k.startswith("oei_advisor_msgs/")})
+    except (TypesysError, KeyError, ValueError) as exc:
+        raise BagError(f"the bag's message definitions do not register ({exc})") from None
+    return BagTypes(store)
 
 
-def bag_typestore(bag_path: str | Path) -> Any:
+def bag_typestore(bag_path: str | Path) -> BagTypes:
     """A type store holding every message definition the bag's files carry."""
     texts: dict[str, str] = {}
     for file in bag_files(bag_path):
