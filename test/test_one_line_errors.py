@@ -102,3 +102,21 @@ def test_a_bag_with_a_definition_that_does_not_decode_is_one_line(type_name, tex
         assert rec.returncode == 2 and "pkg/msg/Type" in rec.stderr
     else:
         assert rec.returncode == 0
+
+
+@pytest.mark.dds
+def test_the_players_remap_reaches_the_player() -> None:
+    """`oei-play BAG --remap FROM:=TO` (the README's form): rclpy's remove_ros_args ate the
+    `FROM:=TO` and the player exited 2; now the bag's /air_data goes out on /remapped_air."""
+    from ros_harness import Harness, start_process, stop_process
+
+    proc = start_process("oei-play", str(ROOT / "bags" / "bad_data"), "--remap",
+                         "/air_data:=/remapped_air", "--duration", "20", "--delay", "1")
+    h = Harness("remap_probe")
+    try:
+        def seen() -> bool:
+            return "/remapped_air" in dict(h.node.get_topic_names_and_types())
+        assert h.spin_until(seen, 30.0), proc.poll()
+    finally:
+        h.close()
+        stop_process(proc)

@@ -36,17 +36,33 @@ def node_parser(prog: str, description: str, parameters: dict[str, tuple[Any, st
 
 
 def split_args(argv: list[str] | None) -> tuple[list[str], list[str]]:
-    """(the program's own arguments, the full argv for rclpy.init)."""
+    """(the program's own arguments, the argv for rclpy.init). ROS arguments are those inside
+    ``--ros-args`` ... [``--``] sections, as ROS 2 defines them; everything else is the
+    program's. rclpy's ``remove_ros_args`` is not used to split: it also strips a plain
+    ``FROM:=TO`` (oei-play's ``--remap /a:=/b`` lost its value). The ROS part is checked
+    here: a malformed one is one line and exit 2."""
     from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 
-    full = list(sys.argv if argv is None else argv)
-    if not full:
-        full = ["node"]
+    full = list(sys.argv if argv is None else argv) or ["node"]
+    own: list[str] = []
+    ros: list[str] = [full[0]]
+    inside = False
+    for arg in full[1:]:
+        if arg == "--ros-args":
+            inside = True
+            ros.append(arg)
+        elif arg == "--" and inside:
+            inside = False
+        elif inside:
+            ros.append(arg)
+        else:
+            own.append(arg)
     try:
-        return remove_ros_args(args=full)[1:], full
+        remove_ros_args(args=ros)
     except _rclpy.RCLInvalidROSArgsError as exc:
         # a malformed --params-file, remap, namespace or log level: rcl's own words, one line
         raise SystemExit(one_line(Path(full[0]).name, exc)) from None
+    return own, ros
 
 
 def run_node(prog: str, argv: list[str], make: Callable[[], Any],
