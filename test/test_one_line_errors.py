@@ -30,14 +30,21 @@ def _one_line(p: subprocess.CompletedProcess, code: int) -> str:
 
 @pytest.mark.parametrize("ros_args", [["--params-file", "bad.yaml"], ["-r", "::=::"],
                                       ["-r", "__ns:=bad//ns"], ["--log-level", "nonsense"]])
-def test_a_malformed_ros_argument_is_one_line(ros_args, tmp_path) -> None:
+def test_a_malformed_ros_argument_is_one_line(ros_args, tmp_path, monkeypatch, capsys) -> None:
+    """In process (every node parses its arguments with split_args): exit 2, one line."""
+    from oei_advisor.nodes.cli_args import split_args
+
     (tmp_path / "bad.yaml").write_text("x: [1\n")
-    text = _one_line(_run("oei-advisor-node", "--ros-args", *ros_args, cwd=tmp_path), 2)
-    assert "cannot start" in text
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as stop:
+        split_args(["oei-advisor-node", "--ros-args", *ros_args])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("oei-advisor-node: cannot start:") and err.count("\n") == 1, err
 
 
-@pytest.mark.parametrize("script", ["oei-sim-bridge", "oei-record", "oei-play",
-                                    "oei-foxglove"])
+@pytest.mark.parametrize("script", ["oei-advisor-node", "oei-sim-bridge", "oei-record",
+                                    "oei-play", "oei-foxglove"])
 def test_every_node_refuses_a_bad_remap_in_one_line(script) -> None:
     _one_line(_run(script, "--ros-args", "-r", "::=::"), 2)
 
@@ -120,3 +127,46 @@ def test_the_players_remap_reaches_the_player() -> None:
     finally:
         h.close()
         stop_process(proc)
+
+
+@pytest.mark.dds
+def test_a_recorder_stopped_mid_burst_closes_its_bag_without_a_traceback(tmp_path) -> None:
+    """SIGTERM while a flood arrives: rclpy's take could raise RCLError on the context the
+    signal had shut down (2 of 6 runs in the campaign), a traceback and exit 1. Four stops,
+    each mid-flood: exit 0, no traceback, and a bag every message of which reads back."""
+    import signal
+    import time
+
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from ros_harness import Harness, start_process, stop_process
+    from std_msgs.msg import Header
+
+    from oei_advisor.bag.reader import read_bag
+
+    h = Harness("burst_source")
+    pub = h.node.create_publisher(Header, "burst_topic",
+                                  QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    try:
+        for k in range(4):
+            bag = tmp_path / f"b{k}"
+            proc = start_process("oei-record", "-o", str(bag), "/burst_topic")
+            assert h.spin_until(lambda: pub.get_subscription_count() > 0, 30.0)
+            sent, t_stop = 0, time.monotonic() + 0.3 + 0.1 * k
+            while time.monotonic() < t_stop:       # a flood, the stop in the middle of it
+                for _ in range(200):
+                    pub.publish(Header(frame_id=str(sent)))
+                    sent += 1
+                h.executor.spin_once(timeout_sec=0)
+            proc.send_signal(signal.SIGTERM)
+            for _ in range(400):
+                pub.publish(Header(frame_id=str(sent)))
+                sent += 1
+            try:
+                code = proc.wait(timeout=60)       # a bound only a hang reaches
+            finally:
+                stop_process(proc)
+            out = proc.stdout.read() if proc.stdout else ""
+            assert code == 0 and "Traceback" not in out, out
+            assert read_bag(bag).intact
+    finally:
+        h.close()

@@ -230,6 +230,13 @@ def main(argv: list[str] | None = None) -> int:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception as exc:
+        if rclpy.ok():
+            raise
+        # a take cut short by SIGINT/SIGTERM (rclpy's RCLError on the context the signal
+        # shut down, mid-burst): the shutdown's doing; the bag is still closed below
+        print(f"oei-record: a callback was cut short by the shutdown: {type(exc).__name__}",
+              file=sys.stderr)
     finally:
         loss = node.loss_summary() if node is not None else {}
         writer.custom_data.update(loss)
