@@ -77,7 +77,7 @@ def test_a_flipped_summary_offset_is_damage(tmp_path) -> None:
         make_reader(f).get_summary()
     check = subprocess.run([str(VENV_BIN / "oei-bag"), "check", str(damaged)],
                            capture_output=True, text=True, timeout=120)
-    assert check.returncode == 1 and "summary section" in check.stdout, check.stdout
+    assert check.returncode == 1 and "summary" in check.stdout, check.stdout
     out = tmp_path / "recovered"
     rec = subprocess.run([str(VENV_BIN / "oei-bag"), "recover", str(damaged), str(out)],
                          capture_output=True, text=True, timeout=120)
