@@ -14,7 +14,7 @@
               reference hop and the advisory do not queue behind each other on 2 cores
   latency_on_input   the same with publish_on_input (an advisory per input sample)
   latency_events, latency_threads   on_input with the node's EventsExecutor, and with its
-              default MultiThreadedExecutor (--executor threads; the others run "single")
+              default LiveFirstExecutor (--executor threads; the others run "single")
   bridge      the sim bridge's speed in x real time while it publishes at 50 Hz
   recorder    recorder throughput (small messages flat out; 10 topics x 100 Hz) and loss,
               beside a bare rclpy raw subscriber flooded the same way (the ceiling)
@@ -284,7 +284,7 @@ def bench_latency(seconds: float, on_input: bool = False, executor: str = "singl
     a = np.array(adv_lat) * 1e3
     h = np.array(hop_lat) * 1e3
     mode = ("on each input" if on_input else "50 Hz timer") + \
-        {"events": ", EventsExecutor", "threads": ", MultiThreadedExecutor"}.get(executor, "")
+        {"events": ", EventsExecutor", "threads": ", LiveFirstExecutor"}.get(executor, "")
     prefix = {(True, "single"): "latency", (False, "single"): "latency_timer",
               (True, "events"): "latency_events",
               (True, "threads"): "latency_threads"}[(on_input, executor)]

@@ -163,15 +163,15 @@ class AdvisorRuntime:
             self.create_subscription(EngineState, "engine_state", self._on_engine_state,
                                      INPUT_QOS, raw=True),
             self.create_subscription(Vector3Stamped, "wind", self._on_wind, INPUT_QOS)]
-        # the what-if work has a callback group of its own: on the multi-threaded executor
-        # (the default) it runs on its own thread, and a long patrol plan or a storm of
+        # the what-if work has a callback group of its own: on the default executor
+        # (LiveFirstExecutor) it runs on a thread of its own, and a long patrol plan or a storm of
         # requests never holds up the inputs, the timer or the watchdog (issue 24 item 2)
-        self._what_if_group = MutuallyExclusiveCallbackGroup()
+        group = self.what_if_groups()[0]
         self._services_held = [
             self.create_service(EvaluateCondition, "advisor/evaluate", self._on_evaluate,
-                                qos_profile=SERVICE_QOS, callback_group=self._what_if_group),
+                                qos_profile=SERVICE_QOS, callback_group=group),
             self.create_service(PlanPatrol, "advisor/plan_patrol", self._on_plan_patrol,
-                                qos_profile=SERVICE_QOS, callback_group=self._what_if_group)]
+                                qos_profile=SERVICE_QOS, callback_group=group)]
         self.timer = self.create_timer(1.0 / self.get_parameter("advisory_rate_hz").value,
                                        self._on_timer)
         # the watchdog runs on the steady clock: it fires even when sim time stands still
@@ -194,6 +194,13 @@ class AdvisorRuntime:
         self.get_logger().info(
             f"OEI advisor up: {self.advisor.aircraft.name}, model '{variant}', objective "
             f"{self.get_parameter('objective').value}")
+
+    def what_if_groups(self) -> list:
+        """The callback groups an executor may run beside the live path (the services'): one
+        group for the node's life, so a managed node's services join it at every configure."""
+        if not hasattr(self, "_what_if_group"):
+            self._what_if_group = MutuallyExclusiveCallbackGroup()
+        return [self._what_if_group]
 
     def _tear_down(self) -> None:
         """Undo :meth:`_bring_up` (the managed node's cleanup)."""
@@ -523,8 +530,9 @@ def main(argv: list[str] | None = None) -> int:
                         "publishes only once configured and activated")
     parser.add_argument("--executor", choices=("threads", "single", "events"),
                         default="threads",
-                        help="rclpy executor: 'threads', the MultiThreadedExecutor with two "
-                        "threads (the live advice on one, the what-if services on the other); "
+                        help="rclpy executor: 'threads', the live advice on the main thread "
+                        "as the SingleThreadedExecutor runs it, the what-if services on a "
+                        "thread of their own; "
                         "'single', the SingleThreadedExecutor, or 'events', rclpy's "
                         "experimental EventsExecutor (lower dispatch overhead): one thread, "
                         "where a long service request delays the live advice")
@@ -536,12 +544,11 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def spin_threads(node: Node) -> None:
-    """Spin on a MultiThreadedExecutor of two threads: the node's default callback group
-    (inputs, timers, parameters: mutually exclusive, so the core sees one caller) on one, the
-    what-if group on the other."""
-    from rclpy.executors import MultiThreadedExecutor
+    """Spin the node's callbacks inline on this thread, the what-if services on a thread of
+    their own (:class:`oei_advisor.nodes.live_first_executor.LiveFirstExecutor`)."""
+    from oei_advisor.nodes.live_first_executor import LiveFirstExecutor
 
-    executor = MultiThreadedExecutor(num_threads=2, context=node.context)
+    executor = LiveFirstExecutor(node.what_if_groups(), context=node.context)
     executor.add_node(node)
     try:
         executor.spin()
