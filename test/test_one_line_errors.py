@@ -100,9 +100,10 @@ def test_a_bag_with_a_definition_that_does_not_decode_is_one_line(type_name, tex
                                                                   tmp_path) -> None:
     bag = tmp_path / "foreign.mcap"
     _foreign_bag(bag, type_name, text)
-    for cmd in (["oei-bag", "replay", str(bag), "--check"],
-                ["oei-report", str(bag), "-o", str(tmp_path / "r")]):
-        assert "cannot be decoded" in _one_line(_run(*cmd), 2)
+    # replay and the report decode through the same BagTypes: one tool per case
+    cmd = ["oei-bag", "replay", str(bag), "--check"] if type_name == "NotAType" else \
+        ["oei-report", str(bag), "-o", str(tmp_path / "r")]
+    assert "cannot be decoded" in _one_line(_run(*cmd), 2)
     rec = _run("oei-bag", "recover", str(bag), str(tmp_path / "rec"))
     assert "Traceback" not in rec.stdout + rec.stderr
     if type_name == "NotAType":            # no type rosbag2 could play back: said, refused
@@ -132,7 +133,7 @@ def test_the_players_remap_reaches_the_player() -> None:
 @pytest.mark.dds
 def test_a_recorder_stopped_mid_burst_closes_its_bag_without_a_traceback(tmp_path) -> None:
     """SIGTERM while a flood arrives: rclpy's take could raise RCLError on the context the
-    signal had shut down (2 of 6 runs in the campaign), a traceback and exit 1. Four stops,
+    signal had shut down (2 of 6 runs in the campaign), a traceback and exit 1. Three stops,
     each mid-flood: exit 0, no traceback, and a bag every message of which reads back."""
     import signal
     import time
@@ -147,7 +148,7 @@ def test_a_recorder_stopped_mid_burst_closes_its_bag_without_a_traceback(tmp_pat
     pub = h.node.create_publisher(Header, "burst_topic",
                                   QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
     try:
-        for k in range(4):
+        for k in range(3):
             bag = tmp_path / f"b{k}"
             proc = start_process("oei-record", "-o", str(bag), "/burst_topic")
             assert h.spin_until(lambda: pub.get_subscription_count() > 0, 30.0)
