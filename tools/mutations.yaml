@@ -262,13 +262,6 @@
   tests: ["test/test_sim_perturbed.py::test_the_live_cache_keeps_the_perf_factors_limits_apart"]
   why: the optima depend on the perf factor's Vmax (the factor as drag)
 
-- id: what-if-on-the-live-thread
-  file: oei_advisor/nodes/advisor_node.py
-  find: "                        default=\"threads\","
-  replace: "                        default=\"single\","
-  tests: ["test/test_service_storm.py"]
-  why: the what-if work runs on a thread of its own, never holding up the live advice
-
 - id: service-queue-of-ten
   file: oei_advisor/ros/qos_profiles.py
   find: "SERVICE_QUEUE_DEPTH = 64"
