@@ -43,8 +43,10 @@ def test_a_fuel_flow_factor_sees_drag_and_tsfc_but_not_thrust() -> None:
 # Expected values are the perturbed sims' own: the highest altitude and speed each holds in
 # JSBSim's trim. The model's figures enter only through the advisor under test.
 
-def _advisory(altitude_m: float, mass_kg: float, mach: float, perf_factor: float,
-              residual_climb_mps: float | None = None):
+def _advisor(altitude_m: float, mass_kg: float, mach: float, perf_factor: float,
+             residual_climb_mps: float | None = None):
+    """An advisor core at a fixed perf factor, fed one air_data and one engine_state sample
+    (right engine out)."""
     from advisor_inputs import air, engines
 
     from oei_advisor.advisor.core import Advisor, AdvisorConfig
@@ -54,7 +56,12 @@ def _advisory(altitude_m: float, mass_kg: float, mach: float, perf_factor: float
                                 **extra))
     adv.update_air_data(air(100.0, alt_ft=altitude_m / 0.3048, mach=mach), received_s=100.0)
     adv.update_engine_state(engines(100.0, mass=mass_kg, fuel=8_000.0), received_s=100.0)
-    return adv.compute(100.05)
+    return adv
+
+
+def _advisory(altitude_m: float, mass_kg: float, mach: float, perf_factor: float,
+              residual_climb_mps: float | None = None):
+    return _advisor(altitude_m, mass_kg, mach, perf_factor, residual_climb_mps).compute(100.05)
 
 
 def _flight(name: str, tmp_path) -> SteadyFlight:
@@ -138,12 +145,7 @@ def test_the_live_cache_keeps_the_perf_factors_limits_apart() -> None:
     from 1.00 to 1.0667 (the drag +6 % tail's): the cached analysis must not carry the first
     factor's Vmax to the second. The expected value is the first, unclipped answer: the
     second's best range must be lower (bounded by the smaller factor-as-drag Vmax)."""
-    from advisor_inputs import air, engines
-
-    from oei_advisor.advisor.core import Advisor, AdvisorConfig
-    adv = Advisor(AdvisorConfig(perf_factor_mode="fixed", perf_factor_value=1.0))
-    adv.update_air_data(air(100.0, alt_ft=10_000.0, mach=0.45), received_s=100.0)
-    adv.update_engine_state(engines(100.0, mass=60_000.0, fuel=8_000.0), received_s=100.0)
+    adv = _advisor(10_000.0 * 0.3048, 60_000.0, 0.45, 1.0)
     first = adv.compute(100.05).speed
     adv.reconfigure(perf_factor_mode="fixed", perf_factor_value=1.0667)
     second = adv.compute(100.06).speed
