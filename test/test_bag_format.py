@@ -251,6 +251,10 @@ def test_metadata_yaml_is_cross_checked(tmp_path: Path,
     meta.write_text(yaml.safe_dump(data))
     assert bag_main(["info", str(bag)]) == 1
     assert "metadata.yaml says 9999" in capsys.readouterr().err
+    # `check` said "intact" and exited 0 on the same bag (attack campaign)
+    assert bag_main(["check", str(bag)]) == 1
+    out = capsys.readouterr().out
+    assert "DISAGREES: metadata.yaml says 9999" in out and "needs recover" in out
     meta.write_text("!!python/object:os.system [echo]\n")          # safe_load refuses it
     assert bag_main(["info", str(bag)]) == 1
     assert "unreadable" in capsys.readouterr().err

@@ -1,11 +1,12 @@
 """Issue 24 item 9: the bag tools read what mcap reads. One flipped byte in the first chunk's
-header (its CRC, its opcode, its compression string) stopped our linear scan at the first
-chunk: `check` reported 0 readable messages and `recover` refused, where mcap's indexed
-reader reads every message. The reference count is mcap's own indexed reader (an independent
-reader), on the damaged file itself."""
+header (its CRC, its opcode, its compression string, a length of 2^64-1) stopped our linear
+scan at the first chunk: `check` reported 0 readable messages and `recover` refused, where
+mcap's indexed reader reads every message. The reference count is mcap's own indexed reader
+(an independent reader), on the damaged file itself."""
 
 from __future__ import annotations
 
+import struct
 import subprocess
 from pathlib import Path
 
@@ -19,10 +20,23 @@ SAMPLE = Path(__file__).resolve().parents[1] / "bags" / "oei_loiter" / "oei_loit
 # the chunk record: opcode (1), length (8), then start, end, uncompressed size (8 each), the
 # uncompressed CRC (4), the compression string (4-byte length, then the text) - MCAP spec
 CONTENT = 9
+
+
+def _flip(at: int, mask: int):
+    def damage(data: bytearray, off: int) -> None:
+        data[off + at] ^= mask
+    return damage
+
+
+def _huge_length(data: bytearray, off: int) -> None:
+    data[off + 1:off + 9] = struct.pack("<Q", 2**64 - 1)      # the chunk's record length
+
+
 FLIPS = {
-    "crc": lambda off: (off + CONTENT + 24, 0x01),
-    "opcode": lambda off: (off, 0x79),
-    "compression": lambda off: (off + CONTENT + 32, 0x02),     # "zstd" -> "xstd"
+    "crc": _flip(CONTENT + 24, 0x01),
+    "opcode": _flip(0, 0x79),
+    "compression": _flip(CONTENT + 32, 0x02),     # "zstd" -> "xstd"
+    "length 2^64-1": _huge_length,
 }
 
 
@@ -44,8 +58,7 @@ def first_chunk_offset() -> int:
 def test_a_flipped_chunk_header_loses_nothing_mcap_reads(what, first_chunk_offset,
                                                          tmp_path) -> None:
     data = bytearray(SAMPLE.read_bytes())
-    at, mask = FLIPS[what](first_chunk_offset)
-    data[at] ^= mask
+    FLIPS[what](data, first_chunk_offset)
     damaged = tmp_path / "damaged.mcap"
     damaged.write_bytes(bytes(data))
     reference = _mcap_indexed_count(damaged)
@@ -84,3 +97,22 @@ def test_a_flipped_summary_offset_is_damage(tmp_path) -> None:
     assert rec.returncode == 0, rec.stdout + rec.stderr
     original = _mcap_indexed_count(SAMPLE)
     assert sum(_mcap_indexed_count(p) for p in out.glob("*.mcap")) == original
+
+
+def test_zero_bytes_between_records_are_skipped_and_all_else_is_read(tmp_path) -> None:
+    """4 MB of zero bytes between two chunks (pre-allocated or wiped space). The record-by-record
+    scan read them as 466,033 empty records of opcode 0 (some 0.3-1 s per MB, 2 GB: many
+    minutes), lost its alignment at the end and read 76 messages; mcap's readers refuse the
+    file. Now the run is skipped in one step, said, and every message after it is read: the
+    reference count is mcap's indexed reader on the undamaged sample."""
+    data = SAMPLE.read_bytes()
+    with open(SAMPLE, "rb") as f:
+        at = make_reader(f).get_summary().chunk_indexes[3].chunk_start_offset
+    padded = tmp_path / "padded.mcap"
+    padded.write_bytes(data[:at] + bytes(4 * 2**20) + data[at:])
+    bag = read_bag(padded)
+    assert len(bag.messages) == _mcap_indexed_count(SAMPLE)
+    assert not bag.intact and f"{4 * 2**20} zero byte(s)" in bag.files[0].error
+    check = subprocess.run([str(VENV_BIN / "oei-bag"), "check", str(padded)],
+                           capture_output=True, text=True, timeout=120)
+    assert check.returncode == 1 and "zero byte" in check.stdout, check.stdout

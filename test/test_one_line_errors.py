@@ -75,7 +75,11 @@ def test_a_report_on_a_broken_bag_says_so(tmp_path) -> None:
     text = _one_line(_run("oei-report", str(tmp_path / "quarter.mcap"), "-o",
                           str(tmp_path / "r2")), 1)
     assert "damaged" in text
-    assert "DAMAGED BAG" in (tmp_path / "r2" / "report.md").read_text()
+    page = (tmp_path / "r2" / "report.md").read_text()
+    assert "DAMAGED BAG" in page
+    # its inputs were called "complete" and the switch it never reached "nan s"
+    assert "/air_data: complete" not in page and "in the readable part" in page
+    assert "| nan s |" not in page and "not in the recording" in page
 
 
 def _foreign_bag(path: Path, type_name: str, text: bytes) -> None:

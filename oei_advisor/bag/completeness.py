@@ -21,14 +21,19 @@ class Completeness:
     missing_s: float               # the time those gaps cover beyond one period each
     span_s: float
     recorder_lost: int             # what the recorder counted (DDS sequence numbers), -1: n/a
+    bag_damaged: bool = False      # only the readable part of a damaged bag was counted
 
     @property
     def complete(self) -> bool:
-        return self.gaps == 0 and self.recorder_lost <= 0
+        return self.gaps == 0 and self.recorder_lost <= 0 and not self.bag_damaged
 
     def describe(self) -> str:
         lost = "" if self.recorder_lost < 0 else f"; the recorder counted {self.recorder_lost} " \
             "lost sample(s)"
+        if self.bag_damaged:
+            return (f"{self.topic}: {self.samples} samples over {self.span_s:.0f} s in the "
+                    f"readable part, {self.gaps} gap(s) in it; the bag is damaged: what it "
+                    f"held beyond that is lost{lost}")
         if self.gaps == 0:
             return f"{self.topic}: complete, {self.samples} samples over {self.span_s:.0f} s{lost}"
         return (f"{self.topic}: {self.gaps} gap(s), {self.missing_s:.1f} s of {self.span_s:.0f} s "
@@ -61,9 +66,10 @@ def recorder_lost(bag_dir: str | Path) -> int:
         return -1
 
 
-def completeness(bag_dir: str | Path, topic: str, stamps_s: np.ndarray) -> Completeness:
+def completeness(bag_dir: str | Path, topic: str, stamps_s: np.ndarray,
+                 bag_damaged: bool = False) -> Completeness:
     gaps, missing, period = stamp_gaps(stamps_s)
     t = np.asarray(stamps_s, dtype=float)
     span = float(t.max() - t.min()) if t.size else 0.0
     return Completeness(topic, int(t.size), period, gaps, missing, span,
-                        recorder_lost(bag_dir))
+                        recorder_lost(bag_dir), bag_damaged)

@@ -16,12 +16,13 @@ from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Footer, Message, Metadata, Opcode, Schema
 from mcap.stream_reader import (
     CRCValidationError,
-    StreamReader,
     breakup_chunk,
     get_chunk_data_stream,
 )
 from zstandard import ZstdError
 
+from oei_advisor.bag.mcap_records import ZeroRuns, seeking_summary, summary_start_problem
+from oei_advisor.bag.mcap_records import records as mcap_records
 from oei_advisor.bag.qos import OfferedQos, parse_profiles
 
 
@@ -118,10 +119,10 @@ def scan_file(path: Path, messages: list[BagMessage] | None = None) -> FileRepor
 
 def _scan_linear(path: Path, messages: list[BagMessage] | None) -> FileReport:
     report = FileReport(str(path))
+    zeros = ZeroRuns()
     try:
         with open(path, "rb") as f:
-            reader = StreamReader(f, emit_chunks=True, validate_crcs=True)
-            for record in reader.records:
+            for record in mcap_records(f, zeros):
                 if isinstance(record, Chunk):
                     inner = breakup_chunk(record, validate_crc=True)   # raises on damage
                     report.chunks += 1
@@ -137,6 +138,7 @@ def _scan_linear(path: Path, messages: list[BagMessage] | None) -> FileReport:
         report.error = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
     if not report.complete and not report.error:
         report.error = "file ends without a footer (truncated)"
+    report.error = "; ".join(e for e in (zeros.describe(), report.error) if e)
     return report
 
 
@@ -145,12 +147,15 @@ def _summary_problem(path: Path) -> str:
     seeks (mcap's, rosbags'), e.g. a footer whose offsets point elsewhere; "" when it can."""
     try:
         with open(path, "rb") as f:
-            make_reader(f).get_summary()
+            problem = summary_start_problem(f)
+            if not problem:
+                make_reader(f).get_summary()
     except (McapError, EOFError, ValueError, OSError, struct.error, ZstdError, KeyError) as exc:
-        return (f"the end of the file (footer, summary) cannot be read ({type(exc).__name__}): "
-                f"truncated, or damaged; readers that seek (mcap, rosbags) refuse it; recover "
-                f"rewrites it")
-    return ""
+        problem = f"({type(exc).__name__})"
+    if not problem:
+        return ""
+    return (f"the end of the file (footer, summary) cannot be read: {problem}: truncated, or "
+            f"damaged; readers that seek (mcap, rosbags) refuse it; recover rewrites it")
 
 
 def footer_problems(path: str | Path) -> list[str]:
@@ -169,11 +174,8 @@ def _scan_indexed(path: Path, messages: list[BagMessage]) -> FileReport | None:
     compression (so a flipped length, opcode or compression string in the chunk's own header
     does not matter); a chunk whose CRC disagrees is kept when it decompresses and parses
     (said in the report); records are kept up to a damaged one. None without a summary."""
-    try:
-        with open(path, "rb") as f:
-            summary = make_reader(f).get_summary()
-    except (McapError, EOFError, ValueError, OSError, struct.error, ZstdError, KeyError):
-        return None
+    with open(path, "rb") as f:
+        _, summary = seeking_summary(f)
     if summary is None or not summary.chunk_indexes:
         return None
     report = FileReport(str(path), complete=True)
@@ -308,12 +310,8 @@ def stream_topics(path: str | Path, topics: list[str]) -> Iterator[BagMessage]:
 
 def _stream_file(file: Path, topics: set[str]) -> Iterator[BagMessage]:
     with open(file, "rb") as f:
-        try:
-            reader = make_reader(f)
-            summary = reader.get_summary()
-        except (McapError, EOFError, ValueError, OSError, struct.error, ZstdError):
-            summary = None
-        if summary is None or not summary.chunk_indexes:
+        reader, summary = seeking_summary(f)
+        if reader is None or summary is None or not summary.chunk_indexes:
             yield from _scanned(file, topics)
             return
         for schema, channel, message in reader.iter_messages(topics=list(topics),

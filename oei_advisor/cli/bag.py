@@ -51,9 +51,13 @@ def cmd_check(args: argparse.Namespace) -> int:
         state = "complete" if f.complete and not f.error else f"DAMAGED ({f.error})"
         print(f"{f.path}: {f.chunks} complete chunk(s), {f.messages} message(s) readable, "
               f"{state}")
+    disagreements = metadata_problems(bag)
+    for problem in disagreements:
+        print(f"DISAGREES: {problem}")
+    whole = bag.intact and not disagreements
     print(f"total: {len(bag.messages)} readable message(s); "
-          f"{'intact' if bag.intact else 'needs recover'}")
-    return 0 if bag.intact else 1
+          f"{'intact' if whole else 'needs recover'}")
+    return 0 if whole else 1
 
 
 def cmd_recover(args: argparse.Namespace) -> int:

@@ -54,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
         from oei_advisor.ros.mission_bag import analyse_mission, load_mission
 
         data = load_mission(args.bag, renames, advise_offline=not args.no_offline)
-        summary = analyse_mission(data, args.bag)
+        summary = analyse_mission(data, args.bag, bag_damaged=bool(damage))
     except BagError as exc:
         print(f"oei-report: {exc}", file=sys.stderr)
         return 2

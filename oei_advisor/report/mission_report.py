@@ -134,9 +134,12 @@ class MissionData:
 
 
 def analyse_mission(data: MissionData, bag_path: str | Path = "",
-                    endurance_window_s: tuple[float, float] | None = None) -> MissionSummary:
+                    endurance_window_s: tuple[float, float] | None = None,
+                    bag_damaged: bool = False) -> MissionSummary:
     """What the mission's bag says, in named steps. Times are on the scenario's clock when the
-    bag holds its origin (``/sim/scenario_origin``), else from the first air_data sample."""
+    bag holds its origin (``/sim/scenario_origin``), else from the first air_data sample.
+    ``bag_damaged``: the data is a damaged bag's readable part (the inputs are not called
+    complete)."""
     if not data.air or not data.eng:
         raise ValueError(f"{bag_path}: no air_data / engine_state to analyse")
     first = stamp_to_s(data.air[0].header.stamp)
@@ -146,7 +149,7 @@ def analyse_mission(data: MissionData, bag_path: str | Path = "",
         clock, name = _Clock(first), "first sample (the bag has no scenario origin)"
     t_air = np.array([clock(a) for a in data.air])
     summary = MissionSummary(duration_s=float(t_air[-1]), clock=name)
-    inputs = completeness(bag_path, "/air_data", t_air + clock.t0)
+    inputs = completeness(bag_path, "/air_data", t_air + clock.t0, bag_damaged)
     summary.input_completeness = inputs.describe()
     summary.recorder_lost = inputs.recorder_lost
     _failure_and_detection(summary, data, clock)
@@ -455,7 +458,8 @@ def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
             ("engine shut down at", f"{s.failure_s:.1f} s"),
             ("advisor saw it after", f"{s.detection_delay_s:.2f} s of input time (published "
                                      f"{s.detection_publish_lag_s:.2f} s later)"),
-            ("objective switched to range at", f"{s.range_switch_s:.1f} s"),
+            ("objective switched to range at", f"{s.range_switch_s:.1f} s"
+             if math.isfinite(s.range_switch_s) else "not in the recording"),
             ("inputs recorded", s.input_completeness),
             ("advised turn side", s.advised_turn_side or "—"),
             ("turn advice per side", s.advised_turn_criteria or "—"),

@@ -14,10 +14,10 @@ import struct
 from pathlib import Path
 from typing import Any
 
-from mcap.reader import make_reader
 from rosbags.serde import SerdeError
 from rosbags.typesys import Stores, TypesysError, get_types_from_msg, get_typestore
 
+from oei_advisor.bag.mcap_records import seeking_summary
 from oei_advisor.bag.msgdefs import SEPARATOR as DEFINITION_SEPARATOR
 from oei_advisor.bag.reader import BagError, bag_files, scan_file, stream_topics
 
@@ -79,10 +79,7 @@ def bag_typestore(bag_path: str | Path) -> BagTypes:
     texts: dict[str, str] = {}
     for file in bag_files(bag_path):
         with open(file, "rb") as f:
-            try:
-                summary = make_reader(f).get_summary()
-            except Exception:   # a damaged file: the damage-tolerant scan finds its schemas
-                summary = None
+            _, summary = seeking_summary(f)   # damaged: the tolerant scan finds its schemas
         schemas = summary.schemas if summary is not None else scan_file(file).schemas
         for schema in schemas.values():
             texts.setdefault(schema.name, schema.data.decode(errors="replace"))
