@@ -26,6 +26,28 @@ RECORDED_TOPICS = ("/air_data", "/engine_state", "/sim/control_surfaces", "/advi
 DISCOVERY_WAIT_S = 2.0
 
 
+class MissionError(RuntimeError):
+    """A process of the mission stopped before the flight ended: the flight is stopped too."""
+
+
+def _last_line(log: Path) -> str:
+    try:
+        lines = [ln for ln in log.read_text(errors="replace").splitlines() if ln.strip()]
+    except OSError:
+        return ""
+    return lines[-1].strip() if lines else ""
+
+
+def _check_alive(named: dict[str, tuple[subprocess.Popen, Path]]) -> None:
+    """Raise MissionError naming the first process that has exited, with its log's last line
+    (a mission without its advisor or its recorder records nothing worth flying for)."""
+    for name, (proc, log) in named.items():
+        code = proc.poll()
+        if code is not None:
+            raise MissionError(f"the {name} stopped (exit code {code}) before the flight "
+                               f"ended: {_last_line(log) or 'no output'} (log: {log})")
+
+
 def _bin(name: str) -> str:
     local = Path(sys.executable).parent / name
     return str(local) if local.exists() else name
@@ -88,14 +110,18 @@ def run_mission(scenario: str | Path, bag_dir: str | Path, rtf: float = 10.0,
                              _start(recorder_cmd, logs / "recorder.log"))
     others = {name: _start([_bin(cmd[0]), *cmd[1:]], logs / f"{name}.log")
               for name, cmd in (extra or {}).items()}
+    watched = {"advisor": (procs.advisor, logs / "advisor.log"),
+               "recorder": (procs.recorder, logs / "recorder.log")}
     codes: dict[str, int] = {}
     try:
         time.sleep(DISCOVERY_WAIT_S)
+        _check_alive(watched)
         procs.bridge = _start(bridge_cmd, logs / "bridge.log")
         deadline = time.monotonic() + timeout_s
         while procs.bridge.poll() is None:
             if time.monotonic() > deadline:
                 raise TimeoutError(f"mission did not finish in {timeout_s:.0f} s")
+            _check_alive(watched)
             if while_running is not None:
                 while_running()
             time.sleep(0.1)
@@ -148,7 +174,12 @@ def main(argv: list[str] | None = None) -> int:
     except ScenarioError as exc:
         print(f"oei-mission: {exc}", file=sys.stderr)
         return 2
-    codes = run_mission(args.scenario, args.output, args.rtf, args.param, args.bridge_param)
+    try:
+        codes = run_mission(args.scenario, args.output, args.rtf, args.param,
+                            args.bridge_param)
+    except MissionError as exc:
+        print(f"oei-mission: {exc}", file=sys.stderr)
+        return 1
     print(f"oei-mission: {args.scenario} -> {args.output}: exit codes {codes}")
     print(f"oei-mission: {input_completeness(args.output)}")
     return 0 if all(c == 0 for c in codes.values()) else 1
