@@ -23,6 +23,7 @@
   player_timing  the player's send-interval error at rate 1 (p50, p99)
   writer      our bag writer against rosbags' MCAP writer
   fuzz        tools/fuzz_advisor.py: 10,000 malformed inputs against a live node
+  attack      tools/attack_advisor.py: service storm, raw-bytes flood, lifecycle storm
   services    advisor/evaluate and advisor/plan_patrol over DDS: call -> response (median,
               p90; varied conditions, after one warm-up call each)
 
@@ -501,6 +502,24 @@ def bench_fuzz() -> None:
            f"ms, max {r['recovery_max_s'] * 1e3:.0f} ms")
 
 
+def bench_attack() -> None:
+    """tools/attack_advisor.py at full size: 400 what-if requests (16 in flight), 10,000 raw
+    payloads, 250 lifecycle transitions, against one managed node."""
+    import json
+
+    out = subprocess.run([sys.executable, str(ROOT / "tools" / "attack_advisor.py"), "--json",
+                          "--requests", "400", "--garbage", "10000", "--transitions", "250"],
+                         capture_output=True, text=True, timeout=3600).stdout
+    r = json.loads(out[:out.rindex("}") + 1])
+    s, f, lc = r["service_storm"], r["raw_flood"], r["lifecycle_storm"]
+    report("attack campaign against a live managed node",
+           f"{r['verdict']}: storm {s['answered']}/{s['requests']} answered, largest live gap "
+           f"{s['max_gap_s']:.2f} s, {s['live_not_valid']} live advisories not VALID; flood "
+           f"{f['garbage']} payloads, {f['valid_on_garbage']} VALID on garbage; lifecycle "
+           f"{lc['transitions']} transitions, {lc['disagreements']} disagreements",
+           attack_max_gap_s=s["max_gap_s"])
+
+
 def bench_services(calls: int = 200) -> None:
     """The two services over DDS, the advisor in its own process: the wall time from
     call_async to the response, varied requests (a warm-up call first: the probe advisor and
@@ -567,7 +586,8 @@ def main() -> int:
                "latency_threads": lambda: bench_latency(args.seconds, True, "threads"),
                "bridge": bench_bridge, "recorder": bench_recorder, "replay": bench_replay,
                "player": bench_player, "player_timing": bench_player_timing,
-               "writer": bench_writer, "fuzz": bench_fuzz, "services": bench_services}
+               "writer": bench_writer, "fuzz": bench_fuzz, "attack": bench_attack,
+               "services": bench_services}
     for name, fn in benches.items():
         if args.only is None or name in args.only:
             fn()

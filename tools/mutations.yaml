@@ -266,7 +266,7 @@
   file: oei_advisor/ros/qos_profiles.py
   find: "SERVICE_QUEUE_DEPTH = 64"
   replace: "SERVICE_QUEUE_DEPTH = 10"
-  tests: ["test/test_service_storm.py"]
+  tests: ["test/test_attack_campaign.py"]
   why: requests queued beyond rclpy's default depth of 10 are dropped, their callers wait for ever
 
 - id: bag-salvage-never-tried
