@@ -6,6 +6,7 @@ mcap's indexed reader reads every message. The reference count is mcap's own ind
 
 from __future__ import annotations
 
+import io
 import struct
 import subprocess
 from pathlib import Path
@@ -116,3 +117,47 @@ def test_zero_bytes_between_records_are_skipped_and_all_else_is_read(tmp_path) -
     check = subprocess.run([str(VENV_BIN / "oei-bag"), "check", str(padded)],
                            capture_output=True, text=True, timeout=120)
     assert check.returncode == 1 and "zero byte" in check.stdout, check.stdout
+
+
+@pytest.fixture(scope="module")
+def flips_mcap_refuses() -> list[tuple[int, str]]:
+    """Single bit flips inside chunks' compressed data that mcap's own indexed reader fails on
+    (the independent judge that the flip is damage), one per exception type it raises."""
+    data = SAMPLE.read_bytes()
+    with open(SAMPLE, "rb") as f:
+        chunks = make_reader(f).get_summary().chunk_indexes
+    found: dict[str, int] = {}
+    for k in range(len(chunks) // 8, len(chunks), len(chunks) // 8):
+        for back in (1, 5, 50):
+            at = chunks[k].chunk_start_offset + chunks[k].chunk_length - back
+            damaged = bytearray(data)
+            damaged[at] ^= 0x10
+            try:
+                for _ in make_reader(io.BytesIO(bytes(damaged))).iter_messages(
+                        log_time_order=True):
+                    pass
+            except Exception as exc:   # whatever mcap raises marks the flip as damage
+                found.setdefault(type(exc).__name__, at)
+    return [(at, name) for name, at in sorted(found.items())]
+
+
+@pytest.mark.parametrize("which", range(2))
+def test_a_chunk_damaged_inside_its_data_is_reported_not_raised(which, flips_mcap_refuses,
+                                                                 tmp_path) -> None:
+    """mcap's reader raises midway through such a bag (ZstdError, KeyError, OverflowError,
+    found by a sweep of flipped bits): `oei-report` printed a traceback. Now the report reads
+    the rest by the tolerant scan, titles the page DAMAGED BAG and exits 1; `check` exits 1."""
+    assert len(flips_mcap_refuses) >= 2, flips_mcap_refuses
+    at, raised = flips_mcap_refuses[which]
+    data = bytearray(SAMPLE.read_bytes())
+    data[at] ^= 0x10
+    damaged = tmp_path / "damaged.mcap"
+    damaged.write_bytes(bytes(data))
+    rep = subprocess.run([str(VENV_BIN / "oei-report"), str(damaged), "-o", str(tmp_path / "r")],
+                         capture_output=True, text=True, timeout=120)
+    assert "Traceback" not in rep.stdout + rep.stderr, (raised, rep.stderr[-1500:])
+    assert rep.returncode == 1, (raised, rep.stdout + rep.stderr)
+    assert "DAMAGED BAG" in (tmp_path / "r" / "report.md").read_text()
+    check = subprocess.run([str(VENV_BIN / "oei-bag"), "check", str(damaged)],
+                           capture_output=True, text=True, timeout=120)
+    assert check.returncode == 1 and "Traceback" not in check.stdout + check.stderr

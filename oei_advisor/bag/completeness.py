@@ -33,7 +33,7 @@ class Completeness:
         if self.bag_damaged:
             return (f"{self.topic}: {self.samples} samples over {self.span_s:.0f} s in the "
                     f"readable part, {self.gaps} gap(s) in it; the bag is damaged: what it "
-                    f"held beyond that is lost{lost}")
+                    f"held besides is lost{lost}")
         if self.gaps == 0:
             return f"{self.topic}: complete, {self.samples} samples over {self.span_s:.0f} s{lost}"
         return (f"{self.topic}: {self.gaps} gap(s), {self.missing_s:.1f} s of {self.span_s:.0f} s "

@@ -15,10 +15,17 @@ from dataclasses import dataclass, field
 from typing import BinaryIO
 
 from mcap.data_stream import ReadDataStream
-from mcap.exceptions import InvalidMagic, RecordLengthLimitExceeded
+from mcap.exceptions import InvalidMagic, McapError, RecordLengthLimitExceeded
+from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, DataEnd, Footer, Message, Metadata, Opcode, Schema
+from zstandard import ZstdError
 
 MAGIC = b"\x89MCAP0\r\n"
+# what mcap's readers and zstandard raise on damaged bytes (found by flipping bits of a bag:
+# a wrong length gives OverflowError or struct.error, a wrong id KeyError, a wrong frame
+# ZstdError, a wrong string UnicodeDecodeError, a ValueError)
+MCAP_DAMAGE = (McapError, EOFError, ValueError, OSError, struct.error, ZstdError, KeyError,
+               OverflowError, IndexError, MemoryError)
 RECORD_LIMIT_BYTES = 4 * 2**30         # mcap's own default limit on one record's length
 _BLOCK = 2**20
 # the records the bag tools use; the others are skipped by their length, as mcap skips them
@@ -146,14 +153,10 @@ def _summary_start_problem(f: BinaryIO) -> str:
 def seeking_summary(f: BinaryIO):
     """mcap's summary of the file through its seeking reader, or None where the footer's offset
     cannot be right or the summary does not parse: (reader, summary) or (None, None)."""
-    from mcap.exceptions import McapError
-    from mcap.reader import make_reader
-    from zstandard import ZstdError
-
     if summary_start_problem(f):
         return None, None
     try:
         reader = make_reader(f)
         return reader, reader.get_summary()
-    except (McapError, EOFError, ValueError, OSError, struct.error, ZstdError, KeyError):
+    except MCAP_DAMAGE:
         return None, None

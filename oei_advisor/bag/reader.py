@@ -11,7 +11,6 @@ from pathlib import Path
 
 import yaml
 from mcap.data_stream import ReadDataStream
-from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Footer, Message, Metadata, Opcode, Schema
 from mcap.stream_reader import (
@@ -19,9 +18,13 @@ from mcap.stream_reader import (
     breakup_chunk,
     get_chunk_data_stream,
 )
-from zstandard import ZstdError
 
-from oei_advisor.bag.mcap_records import ZeroRuns, seeking_summary, summary_start_problem
+from oei_advisor.bag.mcap_records import (
+    MCAP_DAMAGE,
+    ZeroRuns,
+    seeking_summary,
+    summary_start_problem,
+)
 from oei_advisor.bag.mcap_records import records as mcap_records
 from oei_advisor.bag.qos import OfferedQos, parse_profiles
 
@@ -134,7 +137,7 @@ def _scan_linear(path: Path, messages: list[BagMessage] | None) -> FileReport:
                     report.complete = True
     except struct.error:
         report.error = "truncated or corrupt record (a record is cut short)"
-    except (McapError, EOFError, ValueError, OSError, KeyError, ZstdError) as exc:
+    except MCAP_DAMAGE as exc:
         report.error = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
     if not report.complete and not report.error:
         report.error = "file ends without a footer (truncated)"
@@ -150,7 +153,7 @@ def _summary_problem(path: Path) -> str:
             problem = summary_start_problem(f)
             if not problem:
                 make_reader(f).get_summary()
-    except (McapError, EOFError, ValueError, OSError, struct.error, ZstdError, KeyError) as exc:
+    except MCAP_DAMAGE as exc:
         problem = f"({type(exc).__name__})"
     if not problem:
         return ""
@@ -188,8 +191,7 @@ def _scan_indexed(path: Path, messages: list[BagMessage]) -> FileReport | None:
         for index in summary.chunk_indexes:
             try:
                 records, crc_ok = _chunk_records(f, index)
-            except (McapError, EOFError, ValueError, OSError, struct.error, ZstdError,
-                    KeyError, BagError):
+            except (*MCAP_DAMAGE, BagError):
                 lost += 1
                 continue
             unverified += not crc_ok
@@ -235,7 +237,7 @@ def _chunk_records(f, index) -> tuple[list[object], bool]:
                 records.append(Schema.read(stream))
             else:
                 stream.read(size)
-    except (struct.error, EOFError, ValueError, UnicodeDecodeError):
+    except MCAP_DAMAGE:
         pass                                               # the records before it stand
     return records, crc_ok
 
@@ -299,25 +301,37 @@ class Bag:
         return (self.messages[-1].log_time_ns - self.messages[0].log_time_ns) * 1e-9
 
 
-def stream_topics(path: str | Path, topics: list[str]) -> Iterator[BagMessage]:
+def stream_topics(path: str | Path, topics: list[str],
+                  damage: list[str] | None = None) -> Iterator[BagMessage]:
     """The messages of ``topics`` only, file by file in log-time order, without loading the
     bag: through the MCAP index (``mcap``'s reader) where a file has one, else by the
-    damage-tolerant scan."""
+    damage-tolerant scan. ``damage`` collects what was found damaged on the way."""
     wanted = set(topics)
     for file in bag_files(path):
-        yield from _stream_file(file, wanted)
+        yield from _stream_file(file, wanted, damage if damage is not None else [])
 
 
-def _stream_file(file: Path, topics: set[str]) -> Iterator[BagMessage]:
+def _stream_file(file: Path, topics: set[str], damage: list[str]) -> Iterator[BagMessage]:
+    """Through mcap's index; where a chunk turns out damaged midway (a bit flipped inside its
+    compressed data: the index cannot know), the rest comes from the damage-tolerant scan,
+    from the last log time already given on (the damaged chunk's messages are lost there)."""
+    last_ns = None
     with open(file, "rb") as f:
         reader, summary = seeking_summary(f)
-        if reader is None or summary is None or not summary.chunk_indexes:
-            yield from _scanned(file, topics)
-            return
-        for schema, channel, message in reader.iter_messages(topics=list(topics),
-                                                             log_time_order=True):
-            yield BagMessage(channel.topic, schema.name if schema else "", message.data,
-                             message.log_time, message.publish_time)
+        if reader is not None and summary is not None and summary.chunk_indexes:
+            try:
+                for schema, channel, message in reader.iter_messages(topics=list(topics),
+                                                                     log_time_order=True):
+                    last_ns = message.log_time
+                    yield BagMessage(channel.topic, schema.name if schema else "",
+                                     message.data, message.log_time, message.publish_time)
+                return
+            except MCAP_DAMAGE as exc:
+                damage.append(f"{file.name}: a chunk the index names does not read "
+                              f"({type(exc).__name__}); the rest read by the tolerant scan")
+    for m in _scanned(file, topics):
+        if last_ns is None or m.log_time_ns > last_ns:
+            yield m
 
 
 def _scanned(file: Path, topics: set[str]) -> Iterator[BagMessage]:

@@ -53,7 +53,8 @@ def main(argv: list[str] | None = None) -> int:
         from oei_advisor.report.mission_report import summary_rows, write_report
         from oei_advisor.ros.mission_bag import analyse_mission, load_mission
 
-        data = load_mission(args.bag, renames, advise_offline=not args.no_offline)
+        data = load_mission(args.bag, renames, advise_offline=not args.no_offline,
+                            damage=damage)
         summary = analyse_mission(data, args.bag, bag_damaged=bool(damage))
     except BagError as exc:
         print(f"oei-report: {exc}", file=sys.stderr)

@@ -86,12 +86,14 @@ def bag_typestore(bag_path: str | Path) -> BagTypes:
     return typestore_from(texts)
 
 
-def topic_series(bag_path: str | Path, topics: dict[str, type | str]) -> dict[str, list[Any]]:
+def topic_series(bag_path: str | Path, topics: dict[str, type | str],
+                 damage: list[str] | None = None) -> dict[str, list[Any]]:
     """{topic: [message, ...]} in log-time order, for the named topics only (one pass),
     decoded with the bag's own definitions (the dict's values are kept for the callers that
-    name the installed types; the bag's type name is what decodes)."""
+    name the installed types; the bag's type name is what decodes). ``damage`` collects
+    what was found damaged on the way."""
     out: dict[str, list[Any]] = {t: [] for t in topics}
     store = bag_typestore(bag_path)
-    for m in stream_topics(bag_path, list(topics)):
+    for m in stream_topics(bag_path, list(topics), damage):
         out[m.topic].append(store.deserialize_cdr(m.data, m.type_name))
     return out

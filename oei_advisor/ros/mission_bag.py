@@ -34,13 +34,14 @@ TOPICS = {"/air_data": AirData, "/engine_state": EngineState,
 
 
 def load_mission(bag_path: str | Path, topics: dict[str, str] | None = None,
-                 advise_offline: bool = True) -> MissionData:
+                 advise_offline: bool = True, damage: list[str] | None = None) -> MissionData:
     """The mission's topics, streamed from the bag by topic and decoded with the bag's own
     definitions. ``topics`` renames them ({our name: the bag's}, e.g. a namespaced
     recording). A bag with the inputs but no advisories (recorded by anyone) gets them
-    computed offline by the same core, at 1 Hz of its input time."""
+    computed offline by the same core, at 1 Hz of its input time. ``damage`` collects what
+    was found damaged while reading."""
     names = {t: (topics or {}).get(t, t) for t in TOPICS}
-    s = topic_series(bag_path, {names[t]: cls for t, cls in TOPICS.items()})
+    s = topic_series(bag_path, {names[t]: cls for t, cls in TOPICS.items()}, damage)
     get = lambda t: s[names[t]]  # noqa: E731
     speed, trim, turn = get("/advisor/speed"), get("/advisor/trim"), get("/advisor/turn")
     if advise_offline and not speed and get("/air_data") and get("/engine_state"):
