@@ -10,7 +10,7 @@ from advisor_inputs import air, engines
 
 from oei_advisor.advisor import Advisor, AdvisorConfig, Validity
 from oei_advisor.advisor.inputs import EngineInput
-from oei_advisor.perf.cruise import Objective
+from oei_advisor.enums import Objective
 from oei_advisor.perf.model import EngineOut
 from oei_advisor.perf.turning import TurnSide
 
@@ -237,3 +237,40 @@ def test_engine_spooling_down_is_out_not_contradictory() -> None:
     assert a.speed.status.validity is Validity.VALID
     assert a.engine_out is EngineOut.RIGHT
     assert "spooling down" in a.speed.status.reason
+
+
+def test_the_outputs_are_the_same_with_caching_off() -> None:
+    """One cache, whose entries are computed at their key's bucket centre (issue 25): the
+    advisories cannot depend on which sample filled an entry. A flight of 120 samples through
+    an advisor that caches (64 entries) and one that keeps nothing, the same inputs in the
+    same order: every advisory, every what-if and the perf factor are the same to the bit
+    (repr: NaN equals NaN). The flight wanders over 9,000-11,000 ft, M 0.40-0.46, 62.8 to
+    61 t, loses its right engine at t = 130 s, gets a wind at t = 150 s, and revisits its
+    early conditions (cache hits on entries another sample filled)."""
+    from oei_advisor.advisor.inputs import WindInput
+
+    cached, uncached = Advisor(), Advisor(cache_size=0)
+    seen: list[tuple[str, str]] = []
+    for k in range(120):
+        t = 100.0 + k * 0.5
+        j = k % 40                                  # the second and third passes revisit
+        a = air(t, alt_ft=9_000 + 50.0 * j + 0.37 * k, mach=0.40 + 0.0015 * j,
+                heading_rad=1.0)
+        e = engines(t, "right" if t >= 130.0 else "none", mass=62_820.0 - 15.0 * k,
+                    fuel=14_000.0 - 15.0 * k, ff_each=0.6 + 0.0005 * j)
+        outs = []
+        for adv in (cached, uncached):
+            adv.update_air_data(a, received_s=t)
+            adv.update_engine_state(e, received_s=t)
+            if t >= 150.0:
+                adv.update_wind(WindInput(t, 3.0, -8.0), received_s=t)
+            outs.append(repr(adv.compute(t + 0.01)))
+        seen.append((outs[0], outs[1]))
+        assert outs[0] == outs[1], f"sample {k}"
+    assert cached.perf.factor == uncached.perf.factor
+    for mach in (0.0, 0.43):
+        what_ifs = [repr(adv.evaluate(air(1.0, 12_000, mach), engines(1.0, mass=60_000.0),
+                                      Objective.RANGE, headwind=4.0))
+                    for adv in (cached, uncached)]
+        assert what_ifs[0] == what_ifs[1]
+    assert len({s for s, _ in seen}) == len(seen)      # the flight did move

@@ -59,8 +59,8 @@ BREAKERS = {
 
 
 def _advise(air_kw: dict, eng_kw: dict, ahead_s: float = 0.0):
-    adv = Advisor(AdvisorConfig(perf_factor_mode="frozen"))
-    adv._cache = ADVISOR._cache                    # share the physics cache between examples
+    # share the physics (the model and its cache) between examples
+    adv = Advisor(AdvisorConfig(perf_factor_mode="frozen"), cache=ADVISOR.cache)
     t = T + ahead_s
     adv.update_air_data(air(t, **air_kw), received_s=T)
     adv.update_engine_state(engines(t, **eng_kw), received_s=T)
@@ -105,8 +105,7 @@ def test_no_valid_advisory_from_impossible_engine_values(engine: int, field: str
             return                                 # within bounds: not a broken rule
     broken = replace(state, engines=tuple(replace(x, **{field: value}) if i == engine else x
                                           for i, x in enumerate(state.engines)))
-    adv = Advisor(AdvisorConfig(perf_factor_mode="frozen"))
-    adv._cache = ADVISOR._cache
+    adv = Advisor(AdvisorConfig(perf_factor_mode="frozen"), cache=ADVISOR.cache)
     adv.update_air_data(air(T), received_s=T)
     adv.update_engine_state(broken, received_s=T)
     assert adv.compute(T + 0.01).speed.status.validity is Validity.INVALID

@@ -245,7 +245,7 @@ def test_core_exception_is_an_invalid_advisory(monkeypatch: pytest.MonkeyPatch) 
 
     def broken(*_a, **_k):
         raise ZeroDivisionError("injected")
-    monkeypatch.setattr(adv, "_analysis", broken)
+    monkeypatch.setattr(adv.cache, "analysis", broken)
     fed(adv, T0 + 0.1, air_kw={"alt_ft": 10500.0})
     a = adv.compute(T0 + 0.12)
     for advisory in (a.speed, a.trim, a.turn):

@@ -13,8 +13,9 @@ from builtin_interfaces.msg import Time
 from oei_advisor_msgs.msg import AirData
 from rclpy.serialization import serialize_message
 
-from oei_advisor.advisor.core import Advisor, Validity
+from oei_advisor.advisor.advisor import Advisor
 from oei_advisor.advisor.inputs import SIDE_LEFT, SIDE_RIGHT, EngineInput, EngineStateInput
+from oei_advisor.enums import Validity
 from oei_advisor.ros.conversions import stamp_to_s
 from oei_advisor.ros.input_cdr import air_data_reader
 

@@ -5,9 +5,8 @@ from __future__ import annotations
 
 from oei_advisor_msgs.msg import AdvisoryStatus, EngineStatus, SpeedAdvisory, TurnAdvisory
 
-from oei_advisor.advisor.core import Validity
 from oei_advisor.advisor.inputs import SIDE_LEFT, SIDE_RIGHT
-from oei_advisor.perf.cruise import Objective, Schedule
+from oei_advisor.enums import Objective, Schedule, Validity
 from oei_advisor.perf.turning import TurnSide
 
 

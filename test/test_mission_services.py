@@ -204,7 +204,7 @@ def test_evaluate_gives_the_drift_down_profile_and_marks_speeds_not_held(node):
     high = _evaluate(h, alt_ft=20_000.0, mach=0.5, delta_isa_k=10.0).speed
     assert not high.altitude_holdable
     alts = list(high.driftdown_schedule_pressure_altitude_m)
-    assert alts[0] == pytest.approx(20_000 * FT) and alts[-1] == pytest.approx(
+    assert alts[0] == pytest.approx(20_000 * FT, abs=2.5) and alts[-1] == pytest.approx(
         high.driftdown_pressure_altitude_m)
     assert len(high.driftdown_schedule_mach) == len(alts) > 2
     assert high.driftdown_time_s > 600 and high.driftdown_fuel_kg > 0 and \

@@ -10,7 +10,8 @@ import math
 import pytest
 from advisor_inputs import air, engines
 
-from oei_advisor.advisor.core import Advisor, AdvisorConfig
+from oei_advisor.advisor.advisor import Advisor
+from oei_advisor.advisor.config import AdvisorConfig
 from oei_advisor.advisor.perf_factor import FuelSample, PerfFactorEstimator
 
 

@@ -8,8 +8,9 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from oei_advisor.enums import Objective
 from oei_advisor.perf.atmosphere import FT_TO_M
-from oei_advisor.perf.cruise import Objective, breguet, optimum
+from oei_advisor.perf.cruise import breguet, optimum
 from oei_advisor.perf.envelope import ceiling_m, speed_envelope, stall_tas_mps
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 

@@ -9,9 +9,9 @@ import math
 import pytest
 from advisor_inputs import air, engines
 
-from oei_advisor.advisor.core import Advisor, Validity
+from oei_advisor.advisor.advisor import Advisor
 from oei_advisor.advisor.patrol import PatrolRequest, plan_patrol
-from oei_advisor.perf.cruise import Objective
+from oei_advisor.enums import Objective, Validity
 from oei_advisor.perf.model import PerformanceModel
 
 FT = 0.3048

@@ -49,7 +49,8 @@ def _advisor(altitude_m: float, mass_kg: float, mach: float, perf_factor: float,
     (right engine out)."""
     from advisor_inputs import air, engines
 
-    from oei_advisor.advisor.core import Advisor, AdvisorConfig
+    from oei_advisor.advisor.advisor import Advisor
+    from oei_advisor.advisor.config import AdvisorConfig
     extra = {} if residual_climb_mps is None else {"ceiling_residual_climb_mps":
                                                    residual_climb_mps}
     adv = Advisor(AdvisorConfig(perf_factor_mode="fixed", perf_factor_value=perf_factor,

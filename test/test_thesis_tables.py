@@ -8,8 +8,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from oei_advisor.enums import Objective
 from oei_advisor.perf.atmosphere import FT_TO_M, NM_TO_M
-from oei_advisor.perf.cruise import Objective, breguet, optimum, step_integration
+from oei_advisor.perf.cruise import breguet, optimum, step_integration
 from oei_advisor.perf.envelope import ceiling_m, speed_envelope
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.turning import sustained_turn

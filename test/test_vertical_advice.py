@@ -17,7 +17,8 @@ import pytest
 from advisor_inputs import air, engines
 from scipy.integrate import solve_ivp
 
-from oei_advisor.advisor.core import Advisor, Validity
+from oei_advisor.advisor.advisor import Advisor
+from oei_advisor.enums import Validity
 from oei_advisor.perf.atmosphere import G0_MPS2, isa
 from oei_advisor.perf.driftdown import drift_down_profile
 from oei_advisor.perf.model import EngineOut, PerformanceModel
@@ -98,10 +99,12 @@ def test_every_figure_uses_the_days_temperature() -> None:
     M², and the pressure altitude fixes p)."""
     cold, hot = advise(delta_isa_k=-10.0), advise(delta_isa_k=20.0)
     ratio = math.sqrt((isa_k(10_000) + 20.0) / (isa_k(10_000) - 10.0))
+    # rel 1e-5: the advisor solves at its cache's 5 m altitude bucket (3,050 m for 3,048 m),
+    # where the ratio differs by 3e-6
     assert hot.speed.best_range.tas_mps / hot.speed.best_range.mach == pytest.approx(
-        ratio * cold.speed.best_range.tas_mps / cold.speed.best_range.mach, rel=1e-6)
+        ratio * cold.speed.best_range.tas_mps / cold.speed.best_range.mach, rel=1e-5)
     # the stall TAS scales with 1/sqrt(density): sqrt(T) at constant pressure
-    assert hot.speed.stall_tas_mps == pytest.approx(ratio * cold.speed.stall_tas_mps, rel=1e-6)
+    assert hot.speed.stall_tas_mps == pytest.approx(ratio * cold.speed.stall_tas_mps, rel=1e-5)
     assert hot.trim.present.rudder_rad == pytest.approx(cold.trim.present.rudder_rad, rel=1e-9)
     assert hot.trim.present.fuel_flow_kgps > 1.01 * cold.trim.present.fuel_flow_kgps
 
@@ -169,7 +172,7 @@ def test_live_advice_carries_the_drift_down_profile() -> None:
     speed = advise(alt_ft=20_000.0, mach=0.5).speed
     assert not speed.altitude_holdable
     dd = speed.driftdown
-    assert dd.altitude_m[0] == pytest.approx(20_000 * FT)
+    assert dd.altitude_m[0] == pytest.approx(20_000 * FT, abs=2.5)   # the 5 m cache bucket
     assert dd.altitude_m[-1] == pytest.approx(speed.driftdown_altitude_m)
     assert speed.driftdown_altitude_m / FT == pytest.approx(MANUAL_CAPABILITY_FT, abs=300)
     assert 10 * 60 < dd.time_s < 60 * 60 and dd.fuel_kg > 0 and dd.distance_m > 0

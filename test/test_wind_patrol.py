@@ -9,14 +9,15 @@ import numpy as np
 import pytest
 from advisor_inputs import air, engines
 
-from oei_advisor.advisor.core import Advisor, Validity
-from oei_advisor.advisor.input_checks import headwind_mps
+from oei_advisor.advisor.advisor import Advisor
 from oei_advisor.advisor.inputs import WindInput
 from oei_advisor.advisor.patrol import PatrolRequest, plan_patrol
 from oei_advisor.cli import perf as perf_cli
+from oei_advisor.enums import Validity
 from oei_advisor.perf.atmosphere import isa
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.point import analyse_point
+from oei_advisor.wind import headwind_mps
 
 FT = 0.3048
 H = 10_000 * FT
@@ -31,9 +32,10 @@ def test_headwind_component_signs():
     # the wind vector is where the air moves TO (ENU): air moving north is a tailwind for an
     # aircraft heading north, a headwind heading south, nothing heading east
     north = WindInput(0.0, 0.0, 10.0)
-    assert headwind_mps(north, 0.0) == pytest.approx(-10.0)
-    assert headwind_mps(north, math.pi) == pytest.approx(10.0)
-    assert headwind_mps(north, math.pi / 2) == pytest.approx(0.0, abs=1e-12)
+    assert headwind_mps(north.east_mps, north.north_mps, 0.0) == pytest.approx(-10.0)
+    assert headwind_mps(north.east_mps, north.north_mps, math.pi) == pytest.approx(10.0)
+    assert headwind_mps(north.east_mps, north.north_mps, math.pi / 2) == \
+        pytest.approx(0.0, abs=1e-12)
 
 
 @pytest.mark.parametrize("headwind", [-30.0, -10.0, 10.0, 30.0])
@@ -68,7 +70,8 @@ def test_no_wind_input_is_as_before():
     s = _advisor_with(None).compute(100.0).speed
     assert s.status.validity is Validity.VALID and math.isnan(s.headwind_mps)
     p = analyse_point(PerformanceModel(), H, 60_000.0, EngineOut.RIGHT, fuel_on_board_kg=10_000.0)
-    assert s.best_range.mach == pytest.approx(p.best_range.mach, abs=1e-9)
+    # the advisor solves at its cache's bucket centre (5 m, 5 kg): within 0.05 % (its note)
+    assert s.best_range.mach == pytest.approx(p.best_range.mach, rel=5e-4)
 
 
 def test_a_fresh_wind_is_used_and_named():
@@ -220,9 +223,9 @@ def test_the_live_advisors_cache_keeps_the_headwind_apart() -> None:
     one (a cache key without the headwind advised M 0.4796 for 0.4970, no test failing)."""
     from advisor_inputs import air, engines
 
-    from oei_advisor.advisor.core import Advisor, Validity
+    from oei_advisor.advisor.advisor import Advisor
     from oei_advisor.advisor.inputs import WindInput
-    from oei_advisor.perf.cruise import Objective
+    from oei_advisor.enums import Objective, Validity
     from oei_advisor.perf.model import EngineOut, PerformanceModel
     from oei_advisor.perf.point import analyse_point
 

@@ -32,16 +32,16 @@
   why: the factor follows a step with its time constant
 
 - id: perf-factor-pairs-far-samples
-  file: oei_advisor/advisor/core.py
-  find: "        if abs(state.stamp_s - air.stamp_s) > self.config.staleness_timeout_s:\n            return\n        if not self.perf.wants"
-  replace: "        if not self.perf.wants"
+  file: oei_advisor/advisor/perf_factor_feed.py
+  find: "    if abs(state.stamp_s - air.stamp_s) > cfg.staleness_timeout_s:\n        return\n    if not perf.wants"
+  replace: "    if not perf.wants"
   tests: [test/test_perf_factor_dynamics.py]
   why: air and engine samples far apart in time are not one measurement
 
 - id: analysis-cache-ignores-headwind
-  file: oei_advisor/advisor/core.py
-  find: "        key = (id(sol), round(air.mach / 0.005), self.config.schedule, headwind,"
-  replace: "        key = (id(sol), round(air.mach / 0.005), self.config.schedule, 0.0,"
+  file: oei_advisor/advisor/analysis_cache.py
+  find: "                   quantised_headwind_mps(headwind_mps), factor_thrust_scale(perf_factor),"
+  replace: "                   0.0, factor_thrust_scale(perf_factor),"
   tests: [test/test_wind_patrol.py::test_the_live_advisors_cache_keeps_the_headwind_apart]
   why: best range over the ground depends on the headwind
 
@@ -116,9 +116,9 @@
   why: the reserve is never planned to be burnt
 
 - id: wind-sign-flipped
-  file: oei_advisor/advisor/input_checks.py
-  find: "    return -(wind.east_mps * math.sin(heading_rad) + wind.north_mps * math.cos(heading_rad))"
-  replace: "    return (wind.east_mps * math.sin(heading_rad) + wind.north_mps * math.cos(heading_rad))"
+  file: oei_advisor/wind.py
+  find: "    return -(east_mps * math.sin(heading_rad) + north_mps * math.cos(heading_rad))"
+  replace: "    return (east_mps * math.sin(heading_rad) + north_mps * math.cos(heading_rad))"
   tests: [test/test_wind_patrol.py]
   why: a wind from ahead is a headwind
 
@@ -137,9 +137,9 @@
   why: rule T2, a temperature beyond any day is INVALID
 
 - id: day-ignored-in-solve-key
-  file: oei_advisor/advisor/core.py
-  find: "        delta_isa = round(self._day(air)[0] / ISA_DEVIATION_STEP_K) * ISA_DEVIATION_STEP_K"
-  replace: "        delta_isa = 0.0 * round(self._day(air)[0] / ISA_DEVIATION_STEP_K)"
+  file: oei_advisor/advisor/analysis_cache.py
+  find: "                   _centre(delta_isa_k, ISA_DEVIATION_STEP_K), cfg.ceiling_residual_climb_mps)"
+  replace: "                   0.0 * delta_isa_k, cfg.ceiling_residual_climb_mps)"
   tests: [test/test_vertical_advice.py]
   why: every figure is at the day's temperature (the 3,200 ft ceiling error)
 
@@ -242,23 +242,23 @@
   why: the assured ceiling allows for a live engine weaker than any fuel flow shows
 
 - id: assured-ceiling-never-said
-  file: oei_advisor/advisor/core.py
-  find: "        if point.altitude_m > point.assured_ceiling_m:"
-  replace: "        if False:"
+  file: oei_advisor/advisor/assembly.py
+  find: "    if point.altitude_m > point.assured_ceiling_m:"
+  replace: "    if False:"
   tests: ["test/test_sim_perturbed.py::test_a_weak_engine_the_factor_cannot_see_is_said"]
   why: an altitude above the assured ceiling is said (reason and WARN)
 
 - id: assured-vmax-never-said
-  file: oei_advisor/advisor/core.py
-  find: "            if math.isfinite(mach) and mach > assured + 1e-4]"
-  replace: "            if False]"
+  file: oei_advisor/advisor/assembly.py
+  find: "        if math.isfinite(mach) and mach > assured + 1e-4]"
+  replace: "        if False]"
   tests: ["test/test_sim_perturbed.py::test_a_speed_a_weak_engine_cannot_hold_is_said"]
   why: an advised speed above the assured Vmax is said (reason and WARN)
 
 - id: analysis-cache-ignores-the-thrust-scales
-  file: oei_advisor/advisor/core.py
-  find: "        key = (id(sol), round(air.mach / 0.005), self.config.schedule, headwind,\n               *scales.values())"
-  replace: "        key = (id(sol), round(air.mach / 0.005), self.config.schedule, headwind)"
+  file: oei_advisor/advisor/analysis_cache.py
+  find: "factor_thrust_scale(perf_factor),\n                   assured_thrust_scale(perf_factor))"
+  replace: "1.0,\n                   1.0)"
   tests: ["test/test_sim_perturbed.py::test_the_live_cache_keeps_the_perf_factors_limits_apart"]
   why: the optima depend on the perf factor's Vmax (the factor as drag)
 

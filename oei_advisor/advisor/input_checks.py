@@ -152,21 +152,6 @@ def check_wind(wind: WindInput) -> list[str]:
     return []
 
 
-def headwind_mps(wind: WindInput, heading_rad: float) -> float:
-    """The wind's component against the aircraft's heading (+ headwind, - tailwind): minus
-    the wind along the unit heading vector (sin ψ east, cos ψ north; ψ true, from north)."""
-    return -(wind.east_mps * math.sin(heading_rad) + wind.north_mps * math.cos(heading_rad))
-
-
-HEADWIND_BUCKET_MPS = 0.5   # what is solved per headwind is kept per 0.5 m/s (best range moves
-                            # by ~0.05 % per m/s: well inside the replay tolerance)
-
-
-def quantised_headwind_mps(headwind: float) -> float:
-    """The headwind as the caches key it (the advisor's analyses, the patrol's legs)."""
-    return round(headwind / HEADWIND_BUCKET_MPS) * HEADWIND_BUCKET_MPS
-
-
 def check_airspeed(tas_mps: float, stall_tas_mps: float) -> list[str]:
     """Rule A3: an airspeed under half the stall speed is not flight (or not a sensor)."""
     if tas_mps < MIN_AIRSPEED_OVER_STALL * stall_tas_mps:

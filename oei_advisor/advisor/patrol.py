@@ -20,15 +20,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from oei_advisor.advisor.input_checks import (
-    MAX_WIND_MPS,
-    check_delta_isa,
-    quantised_headwind_mps,
-)
-from oei_advisor.perf.cruise import Objective, optimum_of
+from oei_advisor.advisor.input_checks import MAX_WIND_MPS, check_delta_isa
+from oei_advisor.enums import Objective
+from oei_advisor.perf.cruise import optimum_of
 from oei_advisor.perf.envelope import drift_down_of, envelope_of
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.solution import FlightCondition, solve
+from oei_advisor.wind import quantised_headwind_mps
 
 MASS_STEP_KG = 500.0            # the step of the integration (Eq. 32-35)
 MIN_GROUND_SPEED_MPS = 10.0     # slower over the ground is not a transit

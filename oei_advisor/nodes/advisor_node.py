@@ -42,12 +42,13 @@ from rclpy.qos import (
     ReliabilityPolicy,
 )
 
-from oei_advisor.advisor.core import Advisor, AdvisorConfig
+from oei_advisor.advisor.advisor import Advisor
+from oei_advisor.advisor.config import AdvisorConfig
 from oei_advisor.advisor.patrol import PatrolPlan, plan_patrol
 from oei_advisor.advisor.perf_factor import MODES as PERF_FACTOR_MODES
 from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft, variant_names
+from oei_advisor.enums import Objective, Schedule
 from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
-from oei_advisor.perf.cruise import Objective, Schedule
 from oei_advisor.ros.conversions import (
     advisory_speed_msg,
     advisory_trim_turn_msgs,

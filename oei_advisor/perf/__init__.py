@@ -16,7 +16,8 @@ Solve once, then read the answers off (issue 11):
     p = analyse_point(PerformanceModel(), 3048.0, 60_000.0, EngineOut.RIGHT)
 """
 
-from oei_advisor.perf.cruise import Objective, Optimum, Schedule
+from oei_advisor.enums import Objective, Schedule
+from oei_advisor.perf.cruise import Optimum
 from oei_advisor.perf.model import DEFAULT_VARIANT, EngineOut, LevelFlight, PerformanceModel
 from oei_advisor.perf.point import PointAnalysis, TrimState, analyse_point
 from oei_advisor.perf.solution import ConditionSolution, FlightCondition, solve

@@ -4,13 +4,13 @@ condition's solution (:func:`optimum_of`)."""
 
 from __future__ import annotations
 
-import enum
 import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from oei_advisor.enums import Objective, Schedule
 from oei_advisor.perf.atmosphere import G0_MPS2, dynamic_pressure_pa, isa
 from oei_advisor.perf.envelope import SpeedEnvelope, envelope_of
 from oei_advisor.perf.model import EngineOut, LevelFlight, PerformanceModel
@@ -20,17 +20,6 @@ from oei_advisor.perf.solution import (
     quadratic_weights,
     solve,
 )
-
-
-class Schedule(enum.Enum):
-    CONSTANT_ALTITUDE_CONSTANT_SPEED = 0     # Eq. 17/18 (the thesis's main schedule)
-    CONSTANT_LIFT_CONSTANT_SPEED = 1         # cruise climb, Eq. 28/29
-    CONSTANT_ALTITUDE_CONSTANT_LIFT = 2      # Eq. 30/31
-
-
-class Objective(enum.Enum):
-    RANGE = 0
-    ENDURANCE = 1
 
 
 @dataclass(frozen=True)

@@ -10,8 +10,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from oei_advisor.aircraft.loader import usable_fuel_kg as usable_fuel
+from oei_advisor.enums import Objective, Schedule
 from oei_advisor.perf.atmosphere import isa
-from oei_advisor.perf.cruise import Objective, Optimum, Schedule, optimum_of
+from oei_advisor.perf.cruise import Optimum, optimum_of
 from oei_advisor.perf.driftdown import DriftDownProfile, drift_down_profile
 from oei_advisor.perf.envelope import (
     DriftDown,
@@ -172,34 +173,46 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
                   schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
                   perf_factor: float = 1.0, residual_climb_mps: float = 0.0,
                   bank_toward_live_engine_rad: float | None = None,
-                  solution: ConditionSolution | None = None,
                   headwind_mps: float = 0.0, delta_isa_k: float = 0.0,
                   factor_thrust_scale: float = 1.0,
                   assured_thrust_scale: float = 1.0) -> PointAnalysis:
     """Envelope + ceiling/drift-down + both optima + trim + turn margins at one condition:
-    one solve (:func:`oei_advisor.perf.solution.solve`, or the ``solution`` given), every
-    figure read off it.
+    one solve (:func:`oei_advisor.perf.solution.solve`), every figure read off it
+    (:func:`analyse_solution`).
 
     ``usable_fuel_kg`` is the fuel to burn; by default the fuel on board
     (``fuel_on_board_kg``, else :func:`default_fuel_on_board_kg`) less the reserve
     (:func:`oei_advisor.aircraft.loader.usable_fuel_kg`). With no usable fuel the optima are
-    the instantaneous ones. ``headwind_mps``: best range over the ground (see
+    the instantaneous ones. The rest: see :func:`analyse_solution`.
+    """
+    solution = solve(model, condition_for(
+        model, altitude_m, mass_kg, engine_out, usable_fuel_kg=usable_fuel_kg,
+        fuel_on_board_kg=fuel_on_board_kg, turn_bank_rad=turn_bank_rad,
+        residual_climb_mps=residual_climb_mps,
+        bank_toward_live_engine_rad=bank_toward_live_engine_rad, delta_isa_k=delta_isa_k))
+    return analyse_solution(solution, mach=mach, schedule=schedule, perf_factor=perf_factor,
+                            headwind_mps=headwind_mps, factor_thrust_scale=factor_thrust_scale,
+                            assured_thrust_scale=assured_thrust_scale)
+
+
+def analyse_solution(sol: ConditionSolution, *, mach: float | None = None,
+                     schedule: Schedule = Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
+                     perf_factor: float = 1.0, headwind_mps: float = 0.0,
+                     factor_thrust_scale: float = 1.0,
+                     assured_thrust_scale: float = 1.0) -> PointAnalysis:
+    """The point analysis of a solved condition: every figure read off ``sol`` (the condition
+    is the solution's own: nothing here can disagree with it).
+
+    ``headwind_mps``: best range over the ground (see
     :func:`oei_advisor.perf.cruise.optimum_of`). The trim is evaluated at ``mach`` at the
-    present altitude, or by
-    default at the best-range Mach, or, when the altitude cannot be held, at the drift-down
-    speed at the level-off altitude (another condition: its own one-point solve); the turn at
-    ``mach`` (default the best-range Mach). The thrust scales
+    present altitude, or by default at the best-range Mach, or, when the altitude cannot be
+    held, at the drift-down speed at the level-off altitude (another condition: its own
+    one-point solve); the turn at ``mach`` (default the best-range Mach). The thrust scales
     (:mod:`oei_advisor.perf.thrust_assurance`): the optima stay below the Vmax at
     ``factor_thrust_scale``; the assured Vmax and ceiling (``assured_thrust_scale``) are read
     beside the model's.
     """
-    if solution is None:
-        solution = solve(model, condition_for(
-            model, altitude_m, mass_kg, engine_out, usable_fuel_kg=usable_fuel_kg,
-            fuel_on_board_kg=fuel_on_board_kg, turn_bank_rad=turn_bank_rad,
-            residual_climb_mps=residual_climb_mps,
-            bank_toward_live_engine_rad=bank_toward_live_engine_rad, delta_isa_k=delta_isa_k))
-    sol = solution
+    model = sol.model
     cond = sol.condition
     env = envelope_of(sol, factor_thrust_scale, assured_thrust_scale)
     ceiling = ceiling_of(sol)
@@ -214,19 +227,24 @@ def analyse_point(model: PerformanceModel, altitude_m: float, mass_kg: float,
             mach = best_r.mach if best_r.feasible else float("nan")
     trim = None
     if np.isfinite(mach):
-        if trim_alt == cond.altitude_m:
-            trim = trim_of(sol, mach)
-        else:
-            trim = trim_state(model, model.level_flight(
-                mach, trim_alt, cond.mass_kg, cond.engine_out,
-                atm=isa(trim_alt, cond.delta_isa_k),
-                **lateral_policy(model, cond)))
+        trim = trim_of(sol, mach) if trim_alt == cond.altitude_m else \
+            trim_elsewhere(model, sol, mach, trim_alt)
     turn_mach = best_r.mach if trim_alt != cond.altitude_m else mach
     turn_mach = turn_mach if np.isfinite(turn_mach) else 0.45
     turn = turn_margins_of(sol, turn_mach)
     return PointAnalysis(cond.altitude_m, cond.mass_kg, cond.usable_fuel_kg, cond.engine_out,
                          env, ceiling, dd, best_r, best_e, trim, turn, trim_alt, sol,
                          assured_thrust_scale, sol.assured_ceiling_m(assured_thrust_scale))
+
+
+def trim_elsewhere(model: PerformanceModel, sol: ConditionSolution, mach: float,
+                   altitude_m: float) -> TrimState:
+    """The trim at ``mach`` at another altitude than the solution's (the level-off altitude
+    of a drift-down): the same aircraft, mass, engines, day and lateral policy, solved there."""
+    cond = sol.condition
+    return trim_state(model, model.level_flight(
+        mach, altitude_m, cond.mass_kg, cond.engine_out, atm=isa(altitude_m, cond.delta_isa_k),
+        **lateral_policy(model, cond)))
 
 
 def condition_for(model: PerformanceModel, altitude_m: float, mass_kg: float,

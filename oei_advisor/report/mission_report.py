@@ -11,10 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from oei_advisor.advisor.core import Validity
 from oei_advisor.aircraft.loader import load_aircraft
 from oei_advisor.bag.completeness import completeness
-from oei_advisor.perf.cruise import Objective
+from oei_advisor.enums import Objective, Validity
 from oei_advisor.perf.turning import tighter_margin
 from oei_advisor.timebase import stamp_to_s
 from oei_advisor.units import FT_TO_M, KT_TO_MPS, NM_TO_M

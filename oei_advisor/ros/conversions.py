@@ -20,7 +20,7 @@ from oei_advisor_msgs.msg import (
     TurnSideMargins,
 )
 
-from oei_advisor.advisor.core import (
+from oei_advisor.advisor.advisories import (
     Advisories,
     DiagnosticEntry,
     SpeedAdvice,

@@ -17,7 +17,8 @@ from oei_advisor_msgs.msg import (
 )
 from std_msgs.msg import Header
 
-from oei_advisor.advisor.core import Advisor, AdvisorConfig
+from oei_advisor.advisor.advisor import Advisor
+from oei_advisor.advisor.config import AdvisorConfig
 from oei_advisor.report.mission_report import MissionData, MissionSummary, analyse_mission
 from oei_advisor.ros.bag_messages import topic_series
 from oei_advisor.ros.conversions import (
@@ -64,8 +65,7 @@ def offline_advisories(air: list, eng: list, period_s: float = 1.0,
             advisor.update_air_data(air_data_from_msg(m))
         else:
             advisor.update_engine_state(engine_state_from_msg(m))
-        if t >= next_s and advisor._air.latest is not None and \
-                advisor._engines.latest is not None:
+        if t >= next_s and advisor.has_inputs:
             result = advisor.compute(t)
             s_msg, t_msg, u_msg = advisories_to_msgs(result)[:3]
             speed.append(s_msg)

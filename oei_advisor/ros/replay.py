@@ -21,10 +21,11 @@ from oei_advisor_msgs.msg import (
     TurnAdvisory,
 )
 
-from oei_advisor.advisor.core import Advisor, AdvisorConfig
+from oei_advisor.advisor.advisor import Advisor
+from oei_advisor.advisor.config import AdvisorConfig
 from oei_advisor.bag.msgdefs import full_definition
 from oei_advisor.bag.reader import Bag
-from oei_advisor.perf.cruise import Objective, Schedule
+from oei_advisor.enums import Objective, Schedule
 from oei_advisor.ros.bag_messages import typestore_from
 from oei_advisor.ros.conversions import (
     advisories_to_msgs,
