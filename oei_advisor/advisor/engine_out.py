@@ -148,56 +148,56 @@ def assess_engines(state: EngineStateInput, engine_count: int = 2,
     return assess_engines_in_full(state, engine_count, memory)
 
 
+def _judge_engine(e, stamp_s: float, memory: dict[int, EngineMemory]
+                  ) -> tuple[bool, str, str]:
+    """One engine: (operative, what is to be said: "" / "problem" / "note" / "transient",
+    the words)."""
+    if e.running and e.n1_fraction >= N1_RUNNING_MIN and \
+            e.fuel_flow_kgps >= FUEL_FLOW_RUNNING_MIN_KGPS and \
+            math.isfinite(e.n1_fraction) and math.isfinite(e.fuel_flow_kgps):
+        return True, "", ""                     # the common case: running, and it shows
+    name = _name(e.index, e.side)
+    if not (math.isfinite(e.n1_fraction) and math.isfinite(e.fuel_flow_kgps)):
+        return False, "problem", f"{name}: N1 or fuel flow is not a number"
+    if e.n1_fraction < 0 or e.fuel_flow_kgps < 0:
+        return False, "problem", f"{name}: negative N1 or fuel flow"
+    n1_high = e.n1_fraction >= N1_RUNNING_MIN
+    fuel_on = e.fuel_flow_kgps >= FUEL_FLOW_RUNNING_MIN_KGPS
+    if e.running and fuel_on and n1_high:
+        return True, "", ""
+    if not e.running and not fuel_on:
+        # out: N1 may still be high while the fan spools down after the shutdown
+        if not n1_high:
+            return False, "", ""
+        spool = _spool_down_problem(e, stamp_s, memory)
+        if spool:
+            return False, "problem", f"{name}: {spool}"
+        return False, "note", f"{name} shut down, N1 {100 * e.n1_fraction:.0f} % spooling down"
+    if not e.running and _decaying(e, stamp_s, memory):
+        return False, "transient", (f"{name} shut down, fuel flow {e.fuel_flow_kgps:.3f} kg/s "
+                                    f"decaying")
+    return e.running, "problem", (
+        f"{name}: running flag says {'running' if e.running else 'not running'} but N1 is "
+        f"{100 * e.n1_fraction:.0f} % and fuel flow {e.fuel_flow_kgps:.3f} kg/s")
+
+
 def assess_engines_in_full(state: EngineStateInput, engine_count: int = 2,
                            memory: dict[int, EngineMemory] | None = None) -> EngineAssessment:
     """:func:`assess_engines`, every case in words."""
     memory = memory or {}
-    problems: list[str] = []
-    notes: list[str] = []
-    transients: list[str] = []
     if len(state.engines) != engine_count:
         return EngineAssessment(None, (), False, (
             f"engine_state lists {len(state.engines)} engines, the aircraft has {engine_count}",))
+    said: dict[str, list[str]] = {"problem": [], "note": [], "transient": [], "": []}
     sides = sorted(e.side for e in state.engines)
     if sides != [SIDE_LEFT, SIDE_RIGHT]:
-        problems.append(f"engine sides {sides} are not one left and one right")
+        said["problem"].append(f"engine sides {sides} are not one left and one right")
     operative: list[bool] = []
     for e in state.engines:
-        if e.running and e.n1_fraction >= N1_RUNNING_MIN and \
-                e.fuel_flow_kgps >= FUEL_FLOW_RUNNING_MIN_KGPS and \
-                math.isfinite(e.n1_fraction) and math.isfinite(e.fuel_flow_kgps):
-            operative.append(True)              # the common case: running, and it shows
-            continue
-        name = _name(e.index, e.side)
-        if not (math.isfinite(e.n1_fraction) and math.isfinite(e.fuel_flow_kgps)):
-            problems.append(f"{name}: N1 or fuel flow is not a number")
-            operative.append(False)
-            continue
-        if e.n1_fraction < 0 or e.fuel_flow_kgps < 0:
-            problems.append(f"{name}: negative N1 or fuel flow")
-            operative.append(False)
-            continue
-        n1_high = e.n1_fraction >= N1_RUNNING_MIN
-        fuel_on = e.fuel_flow_kgps >= FUEL_FLOW_RUNNING_MIN_KGPS
-        operative.append(e.running)
-        if e.running and fuel_on and n1_high:
-            continue
-        if not e.running and not fuel_on:
-            # out: N1 may still be high while the fan spools down after the shutdown
-            if n1_high:
-                spool = _spool_down_problem(e, state.stamp_s, memory)
-                if spool:
-                    problems.append(f"{name}: {spool}")
-                    continue
-                notes.append(f"{name} shut down, N1 {100 * e.n1_fraction:.0f} % spooling down")
-            continue
-        if not e.running and _decaying(e, state.stamp_s, memory):
-            transients.append(f"{name} shut down, fuel flow {e.fuel_flow_kgps:.3f} kg/s "
-                              f"decaying")
-            continue
-        problems.append(
-            f"{name}: running flag says {'running' if e.running else 'not running'} but N1 is "
-            f"{100 * e.n1_fraction:.0f} % and fuel flow {e.fuel_flow_kgps:.3f} kg/s")
+        op, kind, words = _judge_engine(e, state.stamp_s, memory)
+        operative.append(op)
+        said[kind].append(words)
+    problems, notes, transients = said["problem"], said["note"], said["transient"]
     if problems:
         return EngineAssessment(None, tuple(operative), False, tuple(problems))
     by_side = {e.side: op for e, op in zip(state.engines, operative, strict=True)}

@@ -133,38 +133,73 @@ def _leg(model: PerformanceModel, altitude_m: float, engine_out: EngineOut,
     return leg
 
 
-def plan_patrol(model: PerformanceModel, r: PatrolRequest) -> PatrolPlan:
-    """The plan, or a clear no (``feasible`` False, with the reason)."""
+def request_problem(model: PerformanceModel, r: PatrolRequest) -> str:
+    """Why the request is not a patrol ("" when it is): numbers, masses within empty + fuel
+    ... MTOW, fuel within the tanks, the reserve within the fuel, distances, winds (rule W2),
+    altitudes, the day."""
     m = model.aircraft.mass
     numbers = (r.gross_mass_kg, r.fuel_mass_kg, r.reserve_fuel_kg, r.cruise_pressure_altitude_m,
                r.station_pressure_altitude_m, r.distance_to_station_m,
                r.distance_station_to_base_m, r.headwind_to_station_mps, r.headwind_to_base_mps,
                r.delta_isa_k)
     if not all(math.isfinite(x) for x in numbers):
-        return PatrolPlan(False, "a request field is not a finite number")
+        return "a request field is not a finite number"
     if not (m.operating_empty_kg <= r.gross_mass_kg - r.fuel_mass_kg and
             r.gross_mass_kg <= m.max_takeoff_kg):
-        return PatrolPlan(False, f"gross mass {r.gross_mass_kg:.0f} kg with {r.fuel_mass_kg:.0f}"
-                                 f" kg of fuel is outside empty ({m.operating_empty_kg:.0f}) + "
-                                 f"fuel … MTOW ({m.max_takeoff_kg:.0f})")
+        return (f"gross mass {r.gross_mass_kg:.0f} kg with {r.fuel_mass_kg:.0f} kg of fuel is "
+                f"outside empty ({m.operating_empty_kg:.0f}) + fuel … MTOW "
+                f"({m.max_takeoff_kg:.0f})")
     if r.fuel_mass_kg > m.fuel_capacity_kg:
-        return PatrolPlan(False, f"fuel {r.fuel_mass_kg:.0f} kg is above the tank capacity "
-                                 f"({m.fuel_capacity_kg:.0f} kg)")
+        return (f"fuel {r.fuel_mass_kg:.0f} kg is above the tank capacity "
+                f"({m.fuel_capacity_kg:.0f} kg)")
     if r.fuel_mass_kg < 0 or r.reserve_fuel_kg < 0 or r.reserve_fuel_kg > r.fuel_mass_kg:
-        return PatrolPlan(False, f"fuel {r.fuel_mass_kg:.0f} kg, reserve "
-                                 f"{r.reserve_fuel_kg:.0f} kg: the reserve must be within the "
-                                 f"fuel on board")
+        return (f"fuel {r.fuel_mass_kg:.0f} kg, reserve {r.reserve_fuel_kg:.0f} kg: the reserve "
+                f"must be within the fuel on board")
     if min(r.distance_to_station_m, r.distance_station_to_base_m) < 0:
-        return PatrolPlan(False, "distances must not be negative")
+        return "distances must not be negative"
     for hw in (r.headwind_to_station_mps, r.headwind_to_base_mps):
         if abs(hw) > MAX_WIND_MPS:
-            return PatrolPlan(False, f"headwind {hw:.4g} m/s is beyond {MAX_WIND_MPS:.0f} m/s")
+            return f"headwind {hw:.4g} m/s is beyond {MAX_WIND_MPS:.0f} m/s"
     for h in (r.cruise_pressure_altitude_m, r.station_pressure_altitude_m):
         if not -300.0 <= h <= 12_500.0:
-            return PatrolPlan(False, f"altitude {h:.0f} m is outside the model's range")
-    day = check_delta_isa(r.delta_isa_k)
-    if day:
-        return PatrolPlan(False, day)
+            return f"altitude {h:.0f} m is outside the model's range"
+    return check_delta_isa(r.delta_isa_k)
+
+
+def _loiter_times(model: PerformanceModel, r: PatrolRequest, on_station: float,
+                  leave_station: float) -> tuple[float, float]:
+    """Time on station with both engines and with one shut down (NaN: the station altitude
+    is not held at every loiter mass)."""
+    times = {}
+    for engines, eo in ((2, EngineOut.NONE), (1, EngineOut.RIGHT)):
+        leg = _leg(model, r.station_pressure_altitude_m, eo, Objective.ENDURANCE, 0.0,
+                   r.delta_isa_k)
+        usable = leg.flyable[(leg.mass_kg >= leave_station - MASS_STEP_KG) &
+                             (leg.mass_kg <= on_station + MASS_STEP_KG)]
+        times[engines] = leg.time_between(on_station, leave_station) if usable.all() \
+            else math.nan
+    return times[2], times[1]
+
+
+def _recommendation(aeo: float, oei: float) -> tuple[int, str]:
+    """The engines to loiter on (0: neither holds the station) and why."""
+    if math.isfinite(oei) and (not math.isfinite(aeo) or oei > aeo):
+        return 1, (f"one engine shut down on station: {oei / 3600:.2f} h against "
+                   f"{aeo / 3600:.2f} h with both ({100 * (oei / aeo - 1):+.1f} %)"
+                   if math.isfinite(aeo) else "only one-engine loiter holds the station "
+                                              "altitude")
+    if math.isfinite(aeo):
+        return 2, ("both engines on station: " + (
+            f"{aeo / 3600:.2f} h against {oei / 3600:.2f} h with one shut down"
+            if math.isfinite(oei) else "one engine cannot hold the station altitude"))
+    return 0, "the station altitude cannot be held at the loiter masses"
+
+
+def plan_patrol(model: PerformanceModel, r: PatrolRequest) -> PatrolPlan:
+    """The plan, or a clear no (``feasible`` False, with the reason)."""
+    problem = request_problem(model, r)
+    if problem:
+        return PatrolPlan(False, problem)
     out = _leg(model, r.cruise_pressure_altitude_m, EngineOut.NONE, Objective.RANGE,
                r.headwind_to_station_mps, r.delta_isa_k)
     back = _leg(model, r.cruise_pressure_altitude_m, EngineOut.NONE, Objective.RANGE,
@@ -191,31 +226,13 @@ def plan_patrol(model: PerformanceModel, r: PatrolRequest) -> PatrolPlan:
                                  f"{r.fuel_mass_kg - transit:.0f} kg, the return needs "
                                  f"{bingo:.0f} kg (with the reserve)",
                           transit_fuel_kg=transit, return_fuel_kg=home, bingo_fuel_kg=bingo)
-    loiter_fuel = on_station - leave_station
-    times = {}
-    for engines, eo in ((2, EngineOut.NONE), (1, EngineOut.RIGHT)):
-        leg = _leg(model, r.station_pressure_altitude_m, eo, Objective.ENDURANCE, 0.0,
-                   r.delta_isa_k)
-        usable = leg.flyable[(leg.mass_kg >= leave_station - MASS_STEP_KG) &
-                             (leg.mass_kg <= on_station + MASS_STEP_KG)]
-        times[engines] = leg.time_between(on_station, leave_station) if usable.all() \
-            else math.nan
-    aeo, oei = times[2], times[1]
-    if math.isfinite(oei) and (not math.isfinite(aeo) or oei > aeo):
-        best, note = 1, (f"one engine shut down on station: {oei / 3600:.2f} h against "
-                         f"{aeo / 3600:.2f} h with both ({100 * (oei / aeo - 1):+.1f} %)"
-                         if math.isfinite(aeo) else "only one-engine loiter holds the station "
-                                                    "altitude")
-    elif math.isfinite(aeo):
-        best = 2
-        note = ("both engines on station: " + (
-            f"{aeo / 3600:.2f} h against {oei / 3600:.2f} h with one shut down"
-            if math.isfinite(oei) else "one engine cannot hold the station altitude"))
-    else:
-        return PatrolPlan(False, "the station altitude cannot be held at the loiter masses",
-                          transit_fuel_kg=transit, return_fuel_kg=home, bingo_fuel_kg=bingo)
-    return PatrolPlan(True, note, transit_fuel_kg=transit, loiter_fuel_kg=loiter_fuel,
-                      return_fuel_kg=home, bingo_fuel_kg=bingo,
-                      time_on_station_all_engines_s=aeo,
+    aeo, oei = _loiter_times(model, r, on_station, leave_station)
+    best, note = _recommendation(aeo, oei)
+    if not best:
+        return PatrolPlan(False, note, transit_fuel_kg=transit, return_fuel_kg=home,
+                          bingo_fuel_kg=bingo)
+    return PatrolPlan(True, note, transit_fuel_kg=transit,
+                      loiter_fuel_kg=on_station - leave_station, return_fuel_kg=home,
+                      bingo_fuel_kg=bingo, time_on_station_all_engines_s=aeo,
                       time_on_station_one_engine_shut_down_s=oei,
                       recommended_engines_on_station=best)

@@ -26,7 +26,7 @@ from oei_advisor_msgs.msg import (
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from oei_advisor.cli.mission import run_mission
+from oei_advisor.cli.mission import MissionError, run_mission
 from oei_advisor.sim.scenario import ScenarioError, load_scenario
 from oei_advisor.units import FT_TO_M, KT_TO_MPS
 
@@ -189,28 +189,11 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
-    from rich.console import Console
+def _fly(args: argparse.Namespace, scenario, bag: Path, out: Path, console
+         ) -> tuple[dict[str, int], float]:
+    """The mission, with the live panel on a terminal: (exit codes, achieved sim rate)."""
     from rich.live import Live
-    from rich.table import Table
 
-    from oei_advisor.report.mission_report import summary_rows, write_report
-    from oei_advisor.ros.mission_bag import analyse
-
-    try:                       # before anything is written: a bad scenario costs nothing
-        scenario = load_scenario(args.scenario)
-    except ScenarioError as exc:
-        print(f"oei-demo: {exc}", file=sys.stderr)
-        return 2
-    console = Console()
-    out = Path(args.out)
-    if out.exists():
-        shutil.rmtree(out)
-    out.mkdir(parents=True)
-    bag = out / "mission_bag"
-    console.print(f"[bold]oei-demo[/]: scenario '{scenario.name}', {scenario.end_s:.0f} s sim "
-                  f"time at {args.rtf:g}x; bag -> {bag}")
     extra = {"foxglove": ["oei-foxglove", "--ros-args", "-p", f"port:={FOXGLOVE_PORT}",
                           "-p", "use_sim_time:=true"]} if args.foxglove else None
     if extra:
@@ -218,7 +201,6 @@ def main(argv: list[str] | None = None) -> int:
                       f"ws://127.0.0.1:{FOXGLOVE_PORT}, then import config/foxglove_layout.json")
     monitor = Monitor()
     sim_t0: list[float] = []
-    t_wall = time.monotonic()
     try:
         if args.no_panel or not console.is_terminal:
             codes = run_mission(args.scenario, bag, args.rtf, log_dir=out / "logs",
@@ -235,11 +217,18 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         achieved = monitor.achieved_rtf()
         monitor.close()
-    if any(codes.values()):
-        console.print(f"[red]a process failed: {codes}; logs in {out / 'logs'}[/]")
-        return 1
+    return codes, achieved
+
+
+def _summarise(bag: Path, out: Path, achieved: float, rtf: float, t_wall: float,
+               console) -> None:
+    from rich.table import Table
+
+    from oei_advisor.report.mission_report import summary_rows, write_report
+    from oei_advisor.ros.mission_bag import analyse
+
     summary = analyse(bag)
-    pace = pace_line(achieved, args.rtf, max(summary.recorder_lost, 0))
+    pace = pace_line(achieved, rtf, max(summary.recorder_lost, 0))
     console.print(("[bold red]" if pace.startswith("FELL BEHIND") else "") + pace)
     table = Table(title=f"Summary ({time.monotonic() - t_wall:.0f} s wall; {pace})")
     table.add_column("")
@@ -250,6 +239,35 @@ def main(argv: list[str] | None = None) -> int:
     page = write_report(summary, out / "report")
     plots = ", ".join(p.name for p in sorted(page.parent.glob("*.png")))
     console.print(f"bag: {bag}\nreport: {page} (with {plots})")
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    from rich.console import Console
+
+    try:                       # before anything is written: a bad scenario costs nothing
+        scenario = load_scenario(args.scenario)
+    except ScenarioError as exc:
+        print(f"oei-demo: {exc}", file=sys.stderr)
+        return 2
+    console = Console()
+    out = Path(args.out)
+    if out.exists():
+        shutil.rmtree(out)
+    out.mkdir(parents=True)
+    bag = out / "mission_bag"
+    console.print(f"[bold]oei-demo[/]: scenario '{scenario.name}', {scenario.end_s:.0f} s sim "
+                  f"time at {args.rtf:g}x; bag -> {bag}")
+    t_wall = time.monotonic()
+    try:
+        codes, achieved = _fly(args, scenario, bag, out, console)
+    except MissionError as exc:
+        print(f"oei-demo: {exc}", file=sys.stderr)
+        return 1
+    if any(codes.values()):
+        console.print(f"[red]a process failed: {codes}; logs in {out / 'logs'}[/]")
+        return 1
+    _summarise(bag, out, achieved, args.rtf, t_wall, console)
     return 0
 
 

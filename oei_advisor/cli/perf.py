@@ -176,6 +176,41 @@ def cmd_point(args: argparse.Namespace) -> int:
     return 0
 
 
+def _vertical_rows(p: PointAnalysis, args: argparse.Namespace, kt) -> list[tuple[str, str]]:
+    """The ceiling, whether the altitude holds, and the drift-down, for people."""
+    rows = [("ceiling", f"{p.ceiling_m / FT_TO_M:,.0f} ft with "
+             f"{args.ceiling_residual_climb_fpm:.0f} ft/min to spare (absolute "
+             f"{p.absolute_ceiling_m / FT_TO_M:,.0f} ft)")]
+    dd = p.drift_down
+    rows.append(("altitude holdable", "yes" if dd.holdable else
+                 f"NO: drift down to {dd.target_altitude_m / FT_TO_M:,.0f} ft at "
+                 f"{kt(dd.target_mach, dd.target_tas_mps / dd.target_mach)} there"))
+    prof = p.drift_down_profile
+    if not prof.empty:
+        rows.append(("drift-down", f"{prof.time_s / 60:.1f} min, {prof.distance_m / NM_TO_M:,.0f}"
+                     f" nm through the air, {prof.fuel_kg:,.0f} kg of fuel"))
+        rows.append(("drift-down speeds", "   ".join(
+            f"{h / FT_TO_M:,.0f} ft M{m:.3f}" for h, m in
+            list(zip(prof.altitude_m, prof.mach, strict=True))[::max(1, len(prof.mach) // 6)])))
+    return rows
+
+
+def _trim_rows(p: PointAnalysis) -> list[tuple[str, str]]:
+    if not p.trim:
+        return []
+    tr = p.trim
+    where = "" if p.trim_altitude_m == p.altitude_m else \
+        f" at {p.trim_altitude_m / FT_TO_M:,.0f} ft"
+    return [(f"trim at M{tr.mach:.3f} {tr.tas_mps / KT_TO_MPS:.0f} KTAS{where}",
+             f"rudder {math.degrees(tr.rudder_rad):+.2f}°  aileron "
+             f"{math.degrees(tr.aileron_rad):+.2f}°  elevator "
+             f"{math.degrees(tr.elevator_rad):+.2f}°  bank {math.degrees(tr.bank_rad):+.2f}°"
+             f"  AoA {math.degrees(tr.angle_of_attack_rad):.2f}°  sideslip "
+             f"{math.degrees(tr.sideslip_rad):+.2f}°"),
+            ("trim drag", f"{100 * tr.trim_drag_fraction:.1f} % of clean drag" +
+             (f"   LIMIT: {tr.limiting_surface}" if tr.limiting_surface else ""))]
+
+
 def point_table(p: PointAnalysis, args: argparse.Namespace):
     """The condition as a table for people: knots, feet and degrees."""
     from rich.table import Table
@@ -191,51 +226,25 @@ def point_table(p: PointAnalysis, args: argparse.Namespace):
     t.add_column("")
     t.add_column("")
     env = p.envelope
-    t.add_row("Vstall", kt(env.stall_mach))
-    t.add_row("Vmca", kt(env.vmca_mach))
-    t.add_row("Vmin (T = D)", kt(env.min_level_mach))
-    t.add_row("Vmax (T = D)", kt(env.max_level_mach) + ("  (sweep cap)" if env.max_level_capped
-                                                        else ""))
-    t.add_row("Vmo/Mmo", kt(env.max_operating_mach) +
-              ("  (limits Vmax)" if env.max_speed_limit == "vmo_mmo" else ""))
-    t.add_row("ceiling", f"{p.ceiling_m / FT_TO_M:,.0f} ft with "
-              f"{args.ceiling_residual_climb_fpm:.0f} ft/min to spare (absolute "
-              f"{p.absolute_ceiling_m / FT_TO_M:,.0f} ft)")
-    dd = p.drift_down
-    t.add_row("altitude holdable", "yes" if dd.holdable else
-              f"NO: drift down to {dd.target_altitude_m / FT_TO_M:,.0f} ft at "
-              f"{kt(dd.target_mach, dd.target_tas_mps / dd.target_mach)} there")
-    prof = p.drift_down_profile
-    if not prof.empty:
-        t.add_row("drift-down", f"{prof.time_s / 60:.1f} min, {prof.distance_m / NM_TO_M:,.0f} nm "
-                  f"through the air, {prof.fuel_kg:,.0f} kg of fuel")
-        t.add_row("drift-down speeds", "   ".join(
-            f"{h / FT_TO_M:,.0f} ft M{m:.3f}" for h, m in
-            list(zip(prof.altitude_m, prof.mach, strict=True))[::max(1, len(prof.mach) // 6)]))
+    rows = [("Vstall", kt(env.stall_mach)), ("Vmca", kt(env.vmca_mach)),
+            ("Vmin (T = D)", kt(env.min_level_mach)),
+            ("Vmax (T = D)", kt(env.max_level_mach) + ("  (sweep cap)" if env.max_level_capped
+                                                       else "")),
+            ("Vmo/Mmo", kt(env.max_operating_mach) +
+             ("  (limits Vmax)" if env.max_speed_limit == "vmo_mmo" else ""))]
+    rows += _vertical_rows(p, args, kt)
     for name, o in (("best range", p.best_range), ("best endurance", p.best_endurance)):
-        if not o.feasible:
-            t.add_row(name, "no sustainable speed at this altitude")
-            continue
-        t.add_row(name, f"{kt(o.mach)}   range {o.range_m / NM_TO_M:,.0f} nm   endurance "
-                  f"{o.endurance_s / 3600:.2f} h   SR {o.specific_range_mpkg / NM_TO_M:.4f} nm/kg"
-                  f"   FF {o.fuel_flow_kgps * 3600:,.0f} kg/h")
-    if p.trim:
-        tr = p.trim
-        where = "" if p.trim_altitude_m == p.altitude_m else \
-            f" at {p.trim_altitude_m / FT_TO_M:,.0f} ft"
-        t.add_row(f"trim at M{tr.mach:.3f} {tr.tas_mps / KT_TO_MPS:.0f} KTAS{where}",
-                  f"rudder {math.degrees(tr.rudder_rad):+.2f}°  aileron "
-                  f"{math.degrees(tr.aileron_rad):+.2f}°  elevator "
-                  f"{math.degrees(tr.elevator_rad):+.2f}°  bank {math.degrees(tr.bank_rad):+.2f}°"
-                  f"  AoA {math.degrees(tr.angle_of_attack_rad):.2f}°  sideslip "
-                  f"{math.degrees(tr.sideslip_rad):+.2f}°")
-        t.add_row("trim drag", f"{100 * tr.trim_drag_fraction:.1f} % of clean drag" +
-                  (f"   LIMIT: {tr.limiting_surface}" if tr.limiting_surface else ""))
+        rows.append((name, "no sustainable speed at this altitude" if not o.feasible else
+                     f"{kt(o.mach)}   range {o.range_m / NM_TO_M:,.0f} nm   endurance "
+                     f"{o.endurance_s / 3600:.2f} h   SR {o.specific_range_mpkg / NM_TO_M:.4f} "
+                     f"nm/kg   FF {o.fuel_flow_kgps * 3600:,.0f} kg/h"))
+    rows += _trim_rows(p)
     turn = recommend_turn(p.turn_margins)
-    t.add_row("preferred turn", f"{turn.preferred.name}: {turn.reason}")
-    for w in p.warnings:
-        t.add_row("[bold red]WARNING[/]", w)
-    t.add_row("fuel", f"{p.usable_fuel_kg:,.0f} kg usable above the reserve")
+    rows.append(("preferred turn", f"{turn.preferred.name}: {turn.reason}"))
+    rows += [("[bold red]WARNING[/]", w) for w in p.warnings]
+    rows.append(("fuel", f"{p.usable_fuel_kg:,.0f} kg usable above the reserve"))
+    for label, text in rows:
+        t.add_row(label, text)
     return t
 
 
@@ -288,31 +297,8 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    fmt = argparse.ArgumentDefaultsHelpFormatter
-    p = argparse.ArgumentParser(prog="oei-perf", formatter_class=fmt,
-                                description="Run the performance model from the command line: "
-                                            "the thesis tables, one flight condition, plots, "
-                                            "timing and calibration.")
-    p.add_argument("--aircraft", default=None,
-                   help="The aircraft YAML file (default: the bundled B737-300).")
-    sub = p.add_subparsers(dest="command", required=True)
-
-    def model_arg(sp: argparse.ArgumentParser, default: str = "corrected") -> None:
-        sp.add_argument("--model", choices=VARIANTS, default=default,
-                        help="The performance model variant.")
-
-    s = sub.add_parser("tables", formatter_class=fmt,
-                       help="Print every reproduced thesis table beside the thesis's value.")
-    model_arg(s)
-    s.add_argument("--isa-dev-k", type=float, default=0.0,
-                   help="The envelope, optima and ceiling rows on a day this far from ISA, K "
-                        "(the thesis's values are ISA).")
-    s.add_argument("--json", action="store_true", help="Print JSON instead of a table.")
-    s.set_defaults(func=cmd_tables)
-
-    s = sub.add_parser("point", formatter_class=fmt,
-                       help="Print the envelope, optima, trim and turn at one condition.")
+def _point_parser(s: argparse.ArgumentParser, model_arg) -> None:
+    """The options of ``oei-perf point``."""
     model_arg(s)
     s.add_argument("--alt-ft", type=float, required=True, help="Pressure altitude in feet.")
     s.add_argument("--mass-kg", type=float, required=True, help="Gross mass in kg.")
@@ -337,6 +323,33 @@ def build_parser() -> argparse.ArgumentParser:
                         "flight manual's 100; 0 = the absolute ceiling).")
     s.add_argument("--json", action="store_true", help="Print JSON (SI) instead of a table.")
     s.set_defaults(func=cmd_point)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    fmt = argparse.ArgumentDefaultsHelpFormatter
+    p = argparse.ArgumentParser(prog="oei-perf", formatter_class=fmt,
+                                description="Run the performance model from the command line: "
+                                            "the thesis tables, one flight condition, plots, "
+                                            "timing and calibration.")
+    p.add_argument("--aircraft", default=None,
+                   help="The aircraft YAML file (default: the bundled B737-300).")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    def model_arg(sp: argparse.ArgumentParser, default: str = "corrected") -> None:
+        sp.add_argument("--model", choices=VARIANTS, default=default,
+                        help="The performance model variant.")
+
+    s = sub.add_parser("tables", formatter_class=fmt,
+                       help="Print every reproduced thesis table beside the thesis's value.")
+    model_arg(s)
+    s.add_argument("--isa-dev-k", type=float, default=0.0,
+                   help="The envelope, optima and ceiling rows on a day this far from ISA, K "
+                        "(the thesis's values are ISA).")
+    s.add_argument("--json", action="store_true", help="Print JSON instead of a table.")
+    s.set_defaults(func=cmd_tables)
+
+    _point_parser(sub.add_parser("point", formatter_class=fmt, help="Print the envelope, "
+                                 "optima, trim and turn at one condition."), model_arg)
 
     s = sub.add_parser("plot", formatter_class=fmt,
                        help="Write PNG figures to compare with the thesis's.")

@@ -92,6 +92,32 @@ def settle_perf_factor(flight: SteadyFlight, model: PerformanceModel, altitude_m
     return estimator, float(np.median(ratios)) if ratios else math.nan
 
 
+def _trim_check(flight: SteadyFlight, model: PerformanceModel, altitude_ft: float, h: float,
+                mass_kg: float, idx: int, eo: EngineOut, isa_dev_k: float, m: float) -> dict:
+    """The model's trim at Mach ``m`` against the sim's steady point there."""
+    sp = flight.point(altitude_ft * FT_TO_M, m, mass_kg, idx)
+    lf = model.level_flight(m, h, mass_kg, eo, atm=isa(h, isa_dev_k))
+    if sp is None:
+        return {"mach": m, "flown": False}
+    adv = {"rudder_rad": float(lf.rudder_rad), "aileron_rad": float(lf.aileron_rad),
+           "bank_rad": float(lf.bank_rad)}
+    sim = {"rudder_rad": sp.rudder_rad, "aileron_rad": sp.aileron_rad, "bank_rad": sp.bank_rad}
+    ok_r = abs(adv["rudder_rad"] - sim["rudder_rad"]) <= RUDDER_TOLERANCE * abs(
+        sim["rudder_rad"])
+    ok_a = abs(adv["aileron_rad"] - sim["aileron_rad"]) <= max(
+        AILERON_TOLERANCE * abs(sim["aileron_rad"]), AILERON_FLOOR_RAD)
+    ok_b = abs(adv["bank_rad"] - sim["bank_rad"]) <= BANK_TOLERANCE_RAD
+    return {"mach": m, "flown": True, "advised": adv, "sim": sim,
+            "rudder_ok": ok_r, "aileron_ok": ok_a, "bank_ok": ok_b}
+
+
+def _manual_rows() -> list[dict]:
+    """The sim against the flight manual's rows (sim/calibration.py's comparison)."""
+    return [{"altitude_ft": r.row.altitude_ft, "mach": r.row.mach,
+             "engine_out": r.row.engine_out, "manual_sr_nm_per_kg": r.row.specific_range_nmpkg,
+             "sim_sr_nm_per_kg": r.sim_nmpkg, "deviation": r.deviation} for r in sim_rows()]
+
+
 def run_check(altitude_ft: float, mass_kg: float, engine_out: str,
               mach_grid: np.ndarray, manual: bool = True, isa_dev_k: float = 0.0,
               sim_source: str | None = None, settle_s: float = PERF_FACTOR_SETTLE_S) -> dict:
@@ -121,32 +147,9 @@ def run_check(altitude_ft: float, mass_kg: float, engine_out: str,
     pa = analyse_point(model, h, mass_kg, eo, usable_fuel_kg=0.0, perf_factor=perf_factor,
                        delta_isa_k=isa_dev_k)
     adv_end, adv_rng = pa.best_endurance.mach, pa.best_range.mach
-    trims = []
-    for m in TRIM_MACHS:
-        sp = flight.point(altitude_ft * FT_TO_M, m, mass_kg, idx)
-        lf = model.level_flight(m, h, mass_kg, eo, atm=isa(h, isa_dev_k))
-        if sp is None:
-            trims.append({"mach": m, "flown": False})
-            continue
-        adv = {"rudder_rad": float(lf.rudder_rad), "aileron_rad": float(lf.aileron_rad),
-               "bank_rad": float(lf.bank_rad)}
-        sim = {"rudder_rad": sp.rudder_rad, "aileron_rad": sp.aileron_rad,
-               "bank_rad": sp.bank_rad}
-        ok_r = abs(adv["rudder_rad"] - sim["rudder_rad"]) <= RUDDER_TOLERANCE * abs(
-            sim["rudder_rad"])
-        ok_a = abs(adv["aileron_rad"] - sim["aileron_rad"]) <= max(
-            AILERON_TOLERANCE * abs(sim["aileron_rad"]), AILERON_FLOOR_RAD)
-        ok_b = abs(adv["bank_rad"] - sim["bank_rad"]) <= BANK_TOLERANCE_RAD
-        trims.append({"mach": m, "flown": True, "advised": adv, "sim": sim,
-                      "rudder_ok": ok_r, "aileron_ok": ok_a, "bank_ok": ok_b})
-    rows = []
-    if manual:
-        for r in sim_rows():
-            rows.append({"altitude_ft": r.row.altitude_ft, "mach": r.row.mach,
-                         "engine_out": r.row.engine_out,
-                         "manual_sr_nm_per_kg": r.row.specific_range_nmpkg,
-                         "sim_sr_nm_per_kg": r.sim_nmpkg,
-                         "deviation": r.deviation})
+    trims = [_trim_check(flight, model, altitude_ft, h, mass_kg, idx, eo, isa_dev_k, m)
+             for m in TRIM_MACHS]
+    rows = _manual_rows() if manual else []
     end_dev, rng_dev = adv_end / sim_end - 1.0, adv_rng / sim_rng - 1.0
     passed = (abs(end_dev) <= OPTIMUM_TOLERANCE and abs(rng_dev) <= OPTIMUM_TOLERANCE
               and all(t.get("rudder_ok") and t.get("aileron_ok") and t.get("bank_ok")
@@ -199,7 +202,7 @@ def _print(result: dict) -> None:
               f"sim {r['sim_sr_nm_per_kg']:.4f} nm/kg ({100 * r['deviation']:+.1f} %)")
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="oei-sim-check", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter,
                                  epilog="\n\n".join(__doc__.split("\n\n")[1:]))
@@ -225,7 +228,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="instead: the advice against sim aircraft that differ from the model "
                          "(oei_advisor.cli.sim_perturb; 6,000 ft, 55 t, right engine out)")
     ap.add_argument("--json", action="store_true", help="print the result as JSON")
-    args = ap.parse_args(argv)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     if args.perturb:
         names = list(PERTURBATIONS) if args.perturb == "all" else [args.perturb]
         results = [run_perturbation(n) for n in names]

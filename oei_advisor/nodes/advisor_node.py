@@ -14,7 +14,6 @@ advisories go out instead of silence.
 from __future__ import annotations
 
 import gc
-import math
 import sys
 from typing import Any
 
@@ -25,7 +24,6 @@ from lifecycle_msgs.srv import ChangeState
 from oei_advisor_msgs.msg import AirData, EngineState, SpeedAdvisory, TrimAdvisory, TurnAdvisory
 from oei_advisor_msgs.srv import EvaluateCondition, PlanPatrol
 from rcl_interfaces.msg import (
-    FloatingPointRange,
     ParameterDescriptor,
     SetParametersResult,
 )
@@ -45,9 +43,9 @@ from rclpy.qos import (
 from oei_advisor.advisor.advisor import Advisor
 from oei_advisor.advisor.config import AdvisorConfig
 from oei_advisor.advisor.patrol import PatrolPlan, plan_patrol
-from oei_advisor.advisor.perf_factor import MODES as PERF_FACTOR_MODES
-from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft, variant_names
-from oei_advisor.enums import Objective, Schedule
+from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft
+from oei_advisor.enums import Objective
+from oei_advisor.nodes.advisor_parameters import PARAMETERS, config_from
 from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
 from oei_advisor.ros.conversions import (
     advisory_speed_msg,
@@ -72,57 +70,9 @@ INPUT_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
                        reliability=ReliabilityPolicy.BEST_EFFORT,
                        durability=DurabilityPolicy.VOLATILE)
 
-OBJECTIVES = {"range": Objective.RANGE, "endurance": Objective.ENDURANCE}
-SCHEDULES = {"constant_altitude_constant_speed": Schedule.CONSTANT_ALTITUDE_CONSTANT_SPEED,
-             "constant_lift_constant_speed": Schedule.CONSTANT_LIFT_CONSTANT_SPEED,
-             "constant_altitude_constant_lift": Schedule.CONSTANT_ALTITUDE_CONSTANT_LIFT}
 WATCHDOG_PERIOD_S = 1.0          # steady-clock period of the watchdog
 CLOCK_STOPPED_S = 2.0            # a /clock that has not moved for this long is "stopped"
 DIAGNOSTICS_PERIOD_S = 1.0       # /diagnostics when unchanged (at once when it changes)
-
-
-def _float_range(lo: float, hi: float) -> list[FloatingPointRange]:
-    return [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
-
-
-# name -> (default, description, extra descriptor fields)
-PARAMETERS: dict[str, tuple[Any, str, dict]] = {
-    "aircraft_file": ("", "aircraft YAML; empty = the bundled B737-300", {"read_only": True}),
-    "model_variant": ("corrected", "performance model variant, one the aircraft file defines "
-                      f"(the bundled one: {', '.join(variant_names())})",
-                      {"read_only": True}),
-    "objective": ("endurance", "advised objective: range | endurance (applies at the next "
-                  "advisory)", {}),
-    "schedule": ("constant_altitude_constant_speed", "flight schedule: " + ", ".join(SCHEDULES),
-                 {}),
-    "advisory_rate_hz": (1.0, "advisory publication rate", {"floating_point_range":
-                                                             _float_range(0.1, 50.0)}),
-    "staleness_timeout_s": (1.0, "inputs older than this make the advisory invalid",
-                            {"floating_point_range": _float_range(0.05, 60.0)}),
-    "future_stamp_tolerance_s": (1.0, "inputs stamped further than this ahead of the node's "
-                                 "clock are invalid", {"floating_point_range":
-                                                       _float_range(0.0, 10.0)}),
-    "bank_toward_live_engine_deg": (0.0, "bank held toward the live engine for the trim advice; "
-                                    "0 = zero-sideslip trim", {"floating_point_range":
-                                                               _float_range(0.0, 10.0)}),
-    "reserve_fuel_fraction": (0.10, "fraction of tank capacity kept as reserve",
-                              {"floating_point_range": _float_range(0.0, 0.5)}),
-    "turn_bank_deg": (20.0, "bank at which the turn margins are computed",
-                      {"floating_point_range": _float_range(5.0, 45.0)}),
-    "perf_factor_mode": ("estimate", "perf factor: estimate | frozen | fixed", {}),
-    "perf_factor_value": (1.0, "perf factor used in 'fixed' mode",
-                          {"floating_point_range": _float_range(0.7, 1.6)}),
-    "perf_factor_time_constant_s": (30.0, "perf factor filter time constant (input time)",
-                                    {"floating_point_range": _float_range(1.0, 3600.0)}),
-    "ceiling_residual_climb_mps": (0.508, "climb the published ceiling and drift-down level "
-                                   "leave at the best-climb speed (flight manual: 100 ft/min = "
-                                   "0.508 m/s; 0 = the absolute ceiling)",
-                                   {"floating_point_range": _float_range(0.0, 5.0)}),
-    "publish_on_input": (False, "also compute and publish on every engine_state sample (lowest "
-                         "latency; the timer is then a heartbeat, skipped while input "
-                         "advisories flow)", {}),
-    "frame_id": ("base_link", "frame_id of the advisories' headers", {"read_only": True}),
-}
 
 
 class AdvisorRuntime:
@@ -136,6 +86,7 @@ class AdvisorRuntime:
         for name, (default, text, extra) in PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(description=text, **extra))
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_post_set_parameters_callback(self._post_set_parameters)
 
     def _bring_up(self, lifecycle: bool = False) -> None:
         """Everything the node holds: the core, publishers, subscriptions, services, timers."""
@@ -143,7 +94,7 @@ class AdvisorRuntime:
         variant = self.get_parameter("model_variant").value
         aircraft = load_aircraft(path)
         aircraft.variant(variant)             # an unknown variant: AircraftDataError, one line
-        self.advisor = Advisor(self._config_from_parameters({}), aircraft, variant)
+        self.advisor = Advisor(self._config(), aircraft, variant)
         self.frame_id = self.get_parameter("frame_id").value
         self.publish_on_input = bool(self.get_parameter("publish_on_input").value)
         publisher = self.create_lifecycle_publisher if lifecycle else self.create_publisher
@@ -187,11 +138,6 @@ class AdvisorRuntime:
         # diagnostics name the node when it runs in a namespace (two advisors, one /diagnostics)
         ns = self.get_namespace()
         self._diag_prefix = "" if ns in ("", "/") else f"{ns.strip('/')}/"
-        # the start-up objects (aircraft data, tables, rclpy's own) never become garbage:
-        # frozen, the collector stops re-scanning them, and its pauses shrink from
-        # milliseconds to tens of microseconds (the latency tail, `make bench`)
-        gc.collect()
-        gc.freeze()
         self.get_logger().info(
             f"OEI advisor up: {self.advisor.aircraft.name}, model '{variant}', objective "
             f"{self.get_parameter('objective').value}")
@@ -219,47 +165,35 @@ class AdvisorRuntime:
         del self.advisor
 
     # -- parameters ------------------------------------------------------------------------
-    def _value(self, overrides: dict[str, Any], name: str) -> Any:
-        return overrides[name] if name in overrides else self.get_parameter(name).value
-
-    def _config_from_parameters(self, overrides: dict[str, Any]) -> AdvisorConfig:
-        v = lambda n: self._value(overrides, n)  # noqa: E731
-        objective, schedule, mode = v("objective"), v("schedule"), v("perf_factor_mode")
-        if objective not in OBJECTIVES:
-            raise ValueError(f"objective must be one of {sorted(OBJECTIVES)}, not {objective!r}")
-        if schedule not in SCHEDULES:
-            raise ValueError(f"schedule must be one of {sorted(SCHEDULES)}, not {schedule!r}")
-        if mode not in PERF_FACTOR_MODES:
-            raise ValueError(f"perf_factor_mode must be one of {PERF_FACTOR_MODES}")
-        return AdvisorConfig(
-            objective=OBJECTIVES[objective], schedule=SCHEDULES[schedule],
-            staleness_timeout_s=float(v("staleness_timeout_s")),
-            future_stamp_tolerance_s=float(v("future_stamp_tolerance_s")),
-            bank_toward_live_engine_rad=math.radians(float(v("bank_toward_live_engine_deg"))),
-            reserve_fuel_fraction=float(v("reserve_fuel_fraction")),
-            turn_bank_rad=math.radians(float(v("turn_bank_deg"))),
-            perf_factor_mode=mode, perf_factor_value=float(v("perf_factor_value")),
-            perf_factor_tau_s=float(v("perf_factor_time_constant_s")),
-            ceiling_residual_climb_mps=float(v("ceiling_residual_climb_mps")))
+    def _config(self, overrides: dict[str, Any] | None = None) -> AdvisorConfig:
+        overrides = overrides or {}
+        return config_from(lambda n: overrides[n] if n in overrides
+                           else self.get_parameter(n).value)
 
     def _on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
-        overrides = {p.name: p.value for p in params}
+        """Validate only (ros2/demos): the change is refused, with the rule, when the core
+        cannot take it; it is applied in :meth:`_post_set_parameters`."""
         try:
-            config = self._config_from_parameters(overrides)
+            self._config({p.name: p.value for p in params})
         except ValueError as exc:
             return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
+
+    def _post_set_parameters(self, params: list[Parameter]) -> None:
+        """Apply what was set: the core's settings from the next advisory, the timer's rate
+        at once."""
         if not hasattr(self, "advisor"):          # during declaration
-            return SetParametersResult(successful=True)
-        changes = {f: getattr(config, f) for f in config.__dataclass_fields__}
-        self.advisor.reconfigure(**changes)
-        if "publish_on_input" in overrides:
-            self.publish_on_input = bool(overrides["publish_on_input"])
-        if "advisory_rate_hz" in overrides:
+            return
+        config = self._config()
+        self.advisor.reconfigure(**{f: getattr(config, f) for f in config.__dataclass_fields__})
+        names = {p.name for p in params}
+        if "publish_on_input" in names:
+            self.publish_on_input = bool(self.get_parameter("publish_on_input").value)
+        if "advisory_rate_hz" in names:
             self.timer.cancel()
             self.destroy_timer(self.timer)
-            self.timer = self.create_timer(1.0 / float(overrides["advisory_rate_hz"]),
-                                           self._on_timer)
-        return SetParametersResult(successful=True)
+            self.timer = self.create_timer(
+                1.0 / float(self.get_parameter("advisory_rate_hz").value), self._on_timer)
 
     # -- clock -----------------------------------------------------------------------------
     def _steady_s(self) -> float:
@@ -447,6 +381,7 @@ class AdvisorNode(Node, AdvisorRuntime):
         super().__init__("oei_advisor", **kwargs)
         self._declare()
         self._bring_up()
+        freeze_start_up_heap()
 
 
 class LifecycleAdvisorNode(LifecycleNode, AdvisorRuntime):
@@ -490,6 +425,7 @@ class LifecycleAdvisorNode(LifecycleNode, AdvisorRuntime):
         except (AircraftDataError, ValueError) as exc:
             self.get_logger().error(f"configure failed: {exc}")
             return TransitionCallbackReturn.FAILURE
+        freeze_start_up_heap()
         return TransitionCallbackReturn.SUCCESS
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
@@ -519,6 +455,15 @@ class LifecycleAdvisorNode(LifecycleNode, AdvisorRuntime):
         self.active = False
         self._tear_down()
         return TransitionCallbackReturn.SUCCESS
+
+
+def freeze_start_up_heap() -> None:
+    """The objects made at start-up (aircraft data, tables, rclpy's own) never become garbage:
+    frozen, the collector stops re-scanning them, and its pauses shrink from milliseconds to
+    tens of microseconds (the latency tail, `make bench`). Called once the node is up (the
+    managed node: once configured)."""
+    gc.collect()
+    gc.freeze()
 
 
 def main(argv: list[str] | None = None) -> int:

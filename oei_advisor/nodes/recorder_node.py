@@ -182,8 +182,8 @@ class RecorderNode(Node):
                 "dropped_before_clock": str(self.dropped_before_clock)}
 
 
-def main(argv: list[str] | None = None) -> int:
-    own, full = split_args(argv)
+def _parse(own: list[str]) -> argparse.Namespace:
+    """The recorder's own options, each checked (one line and exit 2 on a bad one)."""
     parser = argparse.ArgumentParser(
         prog="oei-record", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         description="Record ROS 2 topics to an MCAP bag the way rosbag2 does (a directory "
@@ -217,6 +217,12 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--max-duration must be a number >= 0, not {args.max_duration}")
     if not (math.isfinite(args.flush_period) and 0 < args.flush_period <= 3600):
         parser.error(f"--flush-period must be 0 ... 3600 s (not 0), not {args.flush_period}")
+    return args
+
+
+def main(argv: list[str] | None = None) -> int:
+    own, full = split_args(argv)
+    args = _parse(own)
     try:
         writer = BagWriter(args.output, SplitPolicy(args.max_bytes, args.max_duration),
                            flush_period_s=args.flush_period)

@@ -55,6 +55,12 @@ class Aerodynamics:
         self._mcrit_terms = (float(per_cl), float(variant.drag_divergence_mach +
                                                   per_cl * MDD_REFERENCE_CL - LOCK_OFFSET))
 
+    @property
+    def critical_mach_terms(self) -> tuple[float, float]:
+        """Mcrit = at_zero_cl - per_cl x CL: (per_cl, at_zero_cl), Korn's lift dependence of
+        Mdd less Lock's offset (the sim's drag rise uses the same)."""
+        return self._mcrit_terms
+
     # -- clean polar ------------------------------------------------------------------------
     def wave_drag_coefficient(self, mach: ArrayLike, cl: ArrayLike) -> np.ndarray:
         """Compressibility drag rise (thesis §7.3 item 2): Lock's 20 (M - Mcrit)^4 law with

@@ -260,7 +260,7 @@ class PerformanceModel:
         m, q, drag, lat = f.mach, f.dynamic_pressure_pa, f.drag_n, f.lateral
         lon = longitudinal_trim(self.aircraft.aero, f.cl)                 # Eq. 19
         n_live = self.operative_engines(engine_out)
-        sfc, fuel_flow = self._fuel_flow(m, q, atm, drag, n_live)
+        sfc, fuel_flow = self.fuel_flow(m, q, atm, drag, n_live)
         available = self.propulsion.available_thrust_n(m, atm, engine_out is not EngineOut.NONE)
         shape = drag.shape
         return LevelFlight(
@@ -333,7 +333,7 @@ class PerformanceModel:
         return _Lateral(wm, drag_ctrl, lat.sideslip_rad, lat.aileron_rad, lat.rudder_rad,
                         lat.bank_rad, u * qsb)
 
-    def _fuel_flow(self, m: np.ndarray, q: np.ndarray, atm: Atmosphere, drag: np.ndarray,
+    def fuel_flow(self, m: np.ndarray, q: np.ndarray, atm: Atmosphere, drag: np.ndarray,
                    n_live: int, on_grid: bool = False) -> tuple[np.ndarray, np.ndarray]:
         """Eq. 5: SFC at the variant's thrust basis, and the fuel flow SFC x drag / g.
         ``on_grid``: ``m`` is a fixed Mach grid on the last axis (a faster, equal path)."""

@@ -82,34 +82,38 @@ class SmoothTable:
         key = x_grid.tobytes()
         hit = self._grid_cache.get(key)
         if hit is None:
-            hit = GridSlice(self, x_grid)
+            coef, base = self._grid_coefficients(np.asarray(x_grid, dtype=float))
+            hit = GridSlice(coef, base, self._y, self._y_range)
             self._grid_cache[key] = hit
         return hit
 
-
-class GridSlice:
-    """A :class:`SmoothTable` with x fixed to a grid: f(x_i, y) for one y, in y's cells."""
-
-    def __init__(self, table: SmoothTable, x_grid: np.ndarray) -> None:
-        x = np.asarray(x_grid, dtype=float)
-        lo, hi = table._x_range
+    def _grid_coefficients(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per point of ``x`` and y-cell, the cubic's coefficients in dy, (ny1, 4, n): with
+        the x-extrapolation beyond the x range, and without it (the y-slope beyond the y
+        range comes from the table at the clamped x, no cross term, as in __call__)."""
+        lo, hi = self._x_range
         xc = np.minimum(np.maximum(x, lo), hi)
-        ix = np.minimum(np.searchsorted(table._x, xc, side="right") - 1, table._x.size - 2)
-        dx = xc - table._x[ix]
+        ix = np.minimum(np.searchsorted(self._x, xc, side="right") - 1, self._x.size - 2)
+        dx = xc - self._x[ix]
         ex = x - xc
-        ny1 = table._ny1
+        ny1 = self._ny1
         # per point and y-cell: coefficients in dy (4), from the Horner sum in dx
         cells = ix[:, None] * ny1 + np.arange(ny1)[None, :]              # (n, ny1)
-        c = table._coef[:, cells].reshape(4, 4, x.size, ny1)
+        c = self._coef[:, cells].reshape(4, 4, x.size, ny1)
         d = dx[:, None]
         base = ((c[:, 0] * d + c[:, 1]) * d + c[:, 2]) * d + c[:, 3]      # (4, n, ny1)
         coef = base + ex[:, None] * ((3 * c[:, 0] * d + 2 * c[:, 1]) * d + c[:, 2])
-        self._coef = np.ascontiguousarray(coef.transpose(2, 0, 1))        # (ny1, 4, n)
-        # the y-slope beyond the y range comes from the table at the clamped x (no cross
-        # term), as in SmoothTable.__call__
-        self._base = np.ascontiguousarray(base.transpose(2, 0, 1))
-        self._y = table._y
-        self._y_range = table._y_range
+        return (np.ascontiguousarray(coef.transpose(2, 0, 1)),
+                np.ascontiguousarray(base.transpose(2, 0, 1)))
+
+
+class GridSlice:
+    """A :class:`SmoothTable` with x fixed to a grid: f(x_i, y) for one y, in y's cells
+    (made by :meth:`SmoothTable.on_grid`)."""
+
+    def __init__(self, coef: np.ndarray, base: np.ndarray, y: np.ndarray,
+                 y_range: tuple[float, float]) -> None:
+        self._coef, self._base, self._y, self._y_range = coef, base, y, y_range
 
     def __call__(self, y: float) -> np.ndarray:
         """f(x_i, y) on the grid, for one y (the thrust table's σ at one altitude)."""
@@ -217,6 +221,12 @@ class Propulsion:
             if smooth else None
 
     # -- thrust ---------------------------------------------------------------------------
+
+    def sfc_table(self, mach: ArrayLike, thrust_ratio: ArrayLike) -> np.ndarray:
+        """The SFC chart read (Eq. 5's rows, or the thesis's bilinear table), 1/h, before the
+        variant's corrections (the sim's engine tables sample it)."""
+        return self._sfc_table(mach, thrust_ratio)
+
     def cruise_thrust_coefficients(self, sigma: ArrayLike) -> tuple[np.ndarray, ...]:
         """Eq. 4 coefficients A, B, C as functions of exp(-σ) (Figure 84 fits)."""
         x = np.exp(-np.asarray(sigma, dtype=float))

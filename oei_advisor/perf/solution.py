@@ -170,7 +170,7 @@ class ConditionSolution:
         drag = f.drag_n[rows]
         m = self.mach
         n_live = model.operative_engines(self.condition.engine_out)
-        sfc, fuel_flow = model._fuel_flow(m, f.dynamic_pressure_pa, self.atm, drag, n_live,
+        sfc, fuel_flow = model.fuel_flow(m, f.dynamic_pressure_pa, self.atm, drag, n_live,
                                           on_grid=True)
         lon = longitudinal_trim(model.aircraft.aero, f.cl[rows])
         lat = f.lateral

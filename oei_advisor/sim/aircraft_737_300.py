@@ -114,9 +114,7 @@ def _dead_engine_factor(index: int) -> ET.Element:
     return holder[0]
 
 
-def _aerodynamics(aero: ET.Element, model: PerformanceModel, cal: SimCalibration,
-                  engine_y_in: list[float]) -> None:
-    a = model.aircraft.aero
+def _alpha_limits(aero: ET.Element) -> None:
     # JSBSim's trim brackets α between these limits; by default -5° to 20°, where the stock
     # CL table (peak 1.2 at 0.23 rad) has stalled back to 0.68, so a trim needing CL > 0.68
     # found no sign change and failed ("wdot doesn't appear to be trimmable": 60 t below
@@ -127,9 +125,11 @@ def _aerodynamics(aero: ET.Element, model: PerformanceModel, cal: SimCalibration
     aero.insert(0, limits)
     _comment(aero, 0, "alpha limits for JSBSim's trim: -0.09 to 0.23 rad, the CL table's "
                       "unstalled branch (its peak CL 1.2 is at 0.23 rad)")
-    axes = {axis.get("name"): axis for axis in aero.findall("axis")}
-    drag = axes["DRAG"]
-    k = cal.drag_scale
+
+
+def _drag_polar(drag: ET.Element, model: PerformanceModel, k: float) -> None:
+    """CD0, CDi and the wave drag of the model's polar, x the drag scale; CDde removed."""
+    a = model.aircraft.aero
     # CD0: flat at Table 9's value in the normal range, JSBSim's post-stall rise kept beyond
     i, cd0 = _find_function(drag, "aero/coefficient/CD0")
     drag.remove(cd0)
@@ -149,7 +149,7 @@ def _aerodynamics(aero: ET.Element, model: PerformanceModel, cal: SimCalibration
     # wave drag: Lock 20 (M - Mcrit)^4, Mcrit = Mdd(CL) - 0.108, Korn's CL dependence
     i, cdm = _find_function(drag, "aero/coefficient/CDmach")
     drag.remove(cdm)
-    per_cl, at_zero_cl = model.aero._mcrit_terms
+    per_cl, at_zero_cl = model.aero.critical_mach_terms
     cdm = _function("aero/coefficient/CDmach", "Drag_due_to_mach")
     prod = _product(cdm, ("property", "aero/qbar-psf"), ("property", "metrics/Sw-sqft"),
                     ("value", f"{model.aircraft.aero.wave_drag_coefficient * k:.6g}"))
@@ -172,10 +172,13 @@ def _aerodynamics(aero: ET.Element, model: PerformanceModel, cal: SimCalibration
     i, cdde = _find_function(drag, "aero/coefficient/CDde")
     drag.remove(cdde)
     _comment(drag, i, "CDde (0.059 |elevator|) removed: the thesis's polar is the trimmed one")
+
+
+def _windmilling(drag: ET.Element, yaw: ET.Element, model: PerformanceModel,
+                 engine_y_in: list[float]) -> None:
     # windmilling drag and its yaw of a stopped engine (Eq. 21)
     mach = np.round(np.arange(0.0, 1.0001, 0.1), 3)
     cd_wm = model.aero.windmilling_drag_coefficient(mach)
-    yaw = axes["YAW"]
     for e, y_in in enumerate(engine_y_in):
         fn = _function(f"aero/coefficient/CDwindmill{e}", f"Windmilling_drag_engine_{e}")
         prod = _product(fn, ("property", "aero/qbar-psf"), ("property", "metrics/Sw-sqft"))
@@ -193,17 +196,26 @@ def _aerodynamics(aero: ET.Element, model: PerformanceModel, cal: SimCalibration
         _comment(yaw, len(yaw), f"the windmilling drag's yawing moment, engine {e} at "
                                 f"y = {y_in:g} in")
         yaw.append(fn)
+
+
+def _control_drag(drag: ET.Element, model: PerformanceModel) -> None:
+    a = model.aircraft.aero
     # rudder and aileron trim drag, Eq. 2/3/27: w_r δr² + w_a δa² + w_y (Cyδr δr)²
     w_r, w_a, w_y = model.aero.control_drag_weights()
     w_rudder = w_r + w_y * a.cy_delta_r_per_rad ** 2
     for name, prop, weight in (("CDrudder", "fcs/rudder-pos-rad", w_rudder),
                                ("CDaileron", "fcs/left-aileron-pos-rad", w_a)):
         fn = _function(f"aero/coefficient/{name}", f"Trim_drag_{name[2:]}")
-        prod = _product(fn, ("property", "aero/qbar-psf"), ("property", "metrics/Sw-sqft"),
-                        ("property", prop), ("property", prop), ("value", f"{weight:.6g}"))
+        _product(fn, ("property", "aero/qbar-psf"), ("property", "metrics/Sw-sqft"),
+                 ("property", prop), ("property", prop), ("value", f"{weight:.6g}"))
         _comment(drag, len(drag), f"{name[2:]} trim drag, Eq. 2/3/27 (profile + induced, "
                                   "the corrected model's coefficient)")
         drag.append(fn)
+
+
+def _lateral_derivatives(axes: dict[str, ET.Element], model: PerformanceModel) -> None:
+    a = model.aircraft.aero
+    yaw = axes["YAW"]
     # lateral control derivatives from geometry (the corrected variant's aero_overrides)
     side = axes["SIDE"]
     fn = _function("aero/coefficient/CYdr", "Side_force_due_to_rudder")
@@ -231,6 +243,17 @@ def _aerodynamics(aero: ET.Element, model: PerformanceModel, cal: SimCalibration
     yaw.append(fn)
 
 
+def _aerodynamics(aero: ET.Element, model: PerformanceModel, cal: SimCalibration,
+                  engine_y_in: list[float]) -> None:
+    """The stock 737's aerodynamics made the model's (each part's comment says what was)."""
+    _alpha_limits(aero)
+    axes = {axis.get("name"): axis for axis in aero.findall("axis")}
+    _drag_polar(axes["DRAG"], model, cal.drag_scale)
+    _windmilling(axes["DRAG"], axes["YAW"], model, engine_y_in)
+    _control_drag(axes["DRAG"], model)
+    _lateral_derivatives(axes, model)
+
+
 def _engine_xml(model: PerformanceModel, idle_table: tuple, rating_scale: float = 1.0,
                 tsfc_scale: float = 1.0, name: str = ENGINE_FILE) -> ET.Element:
     p = model.aircraft.propulsion
@@ -251,7 +274,7 @@ def _engine_xml(model: PerformanceModel, idle_table: tuple, rating_scale: float 
     mach = np.round(np.arange(0.0, 0.9501, 0.05), 3)
     tau = np.round(np.arange(0.1, 1.0001, 0.05), 3)
     lo, hi = THRUST_RATIO_RANGE       # the model clamps τ to the chart's range; so does this
-    base = np.array([[float(model.propulsion._sfc_table(m, min(max(t, lo), hi))) for t in tau]
+    base = np.array([[float(model.propulsion.sfc_table(m, min(max(t, lo), hi))) for t in tau]
                      for m in mach])
     v = model.variant
     # JSBSim reads <tsfc> itself as a function body when it holds an operation
@@ -315,23 +338,8 @@ def _thrust_ratio_system(engines: int, static_lbf: float) -> ET.Element:
     return system
 
 
-def build(jsbsim_root: str | Path, out_dir: str | Path,
-          cal: SimCalibration | None = None, model: PerformanceModel | None = None) -> Path:
-    """Write the calibrated 737-300 (aircraft dir ``out_dir/737-300``); returns its path."""
-    cal = cal or SimCalibration()
-    model = model or PerformanceModel(variant="corrected")
-    root = Path(jsbsim_root)
-    parser = ET.XMLParser(target=ET.TreeBuilder(insert_comments=True))
-    tree = ET.parse(root / "aircraft" / "737" / "737.xml", parser)
-    fdm = tree.getroot()
-    fdm.set("name", AIRCRAFT_NAME)
-    for tag in ("input", "output"):
-        for element in fdm.findall(tag):
-            fdm.remove(element)
-    _comment(fdm, 0, "the calibrated 737-300 of oei_advisor, derived from JSBSim's 737.xml "
-                     "(GPL, header below) by oei_advisor/sim/aircraft_737_300.py; every change "
-                     "is marked 'oei_advisor:'. No <input> (telnet 5137) and no socket "
-                     "<output>: removed")
+def _payload_at_cg(fdm: ET.Element) -> ET.Element:
+    """A payload point mass at the CG (it sets the gross mass); the CG's location."""
     balance = fdm.find("mass_balance")
     cg = balance.find("location")
     payload = ET.SubElement(balance, "pointmass", name="payload")
@@ -340,6 +348,10 @@ def build(jsbsim_root: str | Path, out_dir: str | Path,
     for axis in ("x", "y", "z"):
         ET.SubElement(loc, axis).text = cg.find(axis).text.strip()
     _comment(balance, len(balance) - 1, "payload point mass at the CG: sets the gross mass")
+    return cg
+
+
+def _reference_geometry(fdm: ET.Element, model: PerformanceModel, cg: ET.Element) -> None:
     # the reference geometry the thesis's coefficients are defined on (Table 2)
     metrics = fdm.find("metrics")
     wing = model.aircraft.geometry.wing
@@ -363,6 +375,27 @@ def build(jsbsim_root: str | Path, out_dir: str | Path,
     rp_z.text = f" {cg.find('z').text.strip()} "
     _comment(rp, 0, f"z at the CG's height ({cg.find('z').text.strip()} in): the fin's height "
                     f"is in Cl_dr already; was {stock_z} in")
+
+
+def build(jsbsim_root: str | Path, out_dir: str | Path,
+          cal: SimCalibration | None = None, model: PerformanceModel | None = None) -> Path:
+    """Write the calibrated 737-300 (aircraft dir ``out_dir/737-300``); returns its path."""
+    cal = cal or SimCalibration()
+    model = model or PerformanceModel(variant="corrected")
+    root = Path(jsbsim_root)
+    parser = ET.XMLParser(target=ET.TreeBuilder(insert_comments=True))
+    tree = ET.parse(root / "aircraft" / "737" / "737.xml", parser)
+    fdm = tree.getroot()
+    fdm.set("name", AIRCRAFT_NAME)
+    for tag in ("input", "output"):
+        for element in fdm.findall(tag):
+            fdm.remove(element)
+    _comment(fdm, 0, "the calibrated 737-300 of oei_advisor, derived from JSBSim's 737.xml "
+                     "(GPL, header below) by oei_advisor/sim/aircraft_737_300.py; every change "
+                     "is marked 'oei_advisor:'. No <input> (telnet 5137) and no socket "
+                     "<output>: removed")
+    cg = _payload_at_cg(fdm)
+    _reference_geometry(fdm, model, cg)
     prop = fdm.find("propulsion")
     engine_y = []
     files = []
