@@ -17,7 +17,7 @@ from oei_advisor_msgs.msg import AirData, SpeedAdvisory
 from rclpy.serialization import deserialize_message, serialize_message
 from rosbags.highlevel import AnyReader
 
-from oei_advisor.bag.qos import KEYS, OfferedQos, parse_profiles
+from oei_advisor.bag.offered_qos import KEYS, OfferedQos, parse_profiles
 from oei_advisor.bag.reader import BagError, read_bag
 from oei_advisor.bag.writer import BagWriter, SplitPolicy
 from oei_advisor.cli.bag import main as bag_main

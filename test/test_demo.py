@@ -13,7 +13,7 @@ import pytest
 from rosbags.highlevel import AnyReader
 
 from oei_advisor.report.mission_report import KT
-from oei_advisor.ros.mission_bag import analyse
+from oei_advisor.ros.mission_loader import analyse
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.dds

@@ -14,7 +14,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 from ros_harness import LATCHED, SENSOR, Harness, start_process, stop_process
 from rosbags.highlevel import AnyReader
 
-from oei_advisor.bag.qos import OfferedQos
+from oei_advisor.bag.offered_qos import OfferedQos
 from oei_advisor.bag.reader import read_bag
 from oei_advisor.bag.writer import BagWriter
 from oei_advisor.cli.bag import main as bag_main

@@ -10,7 +10,7 @@ import yaml
 from mcap_ros2.decoder import DecoderFactory
 from rosbags.highlevel import AnyReader
 
-from oei_advisor.bag.qos import KEYS
+from oei_advisor.bag.offered_qos import KEYS
 from oei_advisor.bag.reader import read_bag
 from oei_advisor.ros.replay import replay
 

@@ -17,13 +17,13 @@ from oei_advisor.cli import sim_check
 from oei_advisor.perf.atmosphere import isa
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.sim.aircraft_737_300 import AIRCRAFT_NAME, build
-from oei_advisor.sim.calibration import sim_rows
 from oei_advisor.sim.jsbsim_model import (
     AIRCRAFT,
     SHIPPED_AIRCRAFT_DIR,
     InitialConditions,
     Jsbsim737,
 )
+from oei_advisor.sim.manual_fit import sim_rows
 from oei_advisor.sim.steady import SteadyFlight
 
 FT = 0.3048

@@ -13,7 +13,7 @@ from oei_advisor.cli.sim_perturb import PERTURBATIONS, run_perturbation
 from oei_advisor.perf.atmosphere import isa
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.sim.aircraft_737_300 import build
-from oei_advisor.sim.calibration import default_root
+from oei_advisor.sim.manual_fit import default_root
 from oei_advisor.sim.steady import SteadyFlight
 
 GRID = np.round(np.arange(0.30, 0.601, 0.01), 3)

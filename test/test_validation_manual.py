@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-import oei_advisor.perf.calibration as calibration
+import oei_advisor.perf.refit as calibration
 import oei_advisor.perf.validation as validation
 from oei_advisor.perf.atmosphere import FT_TO_M, G0_MPS2, isa
 from oei_advisor.perf.model import EngineOut, PerformanceModel
@@ -187,7 +187,7 @@ def test_manual_rows_leave_one_out_within_5_percent() -> None:
 
 
 def test_tables_mark_what_was_fitted() -> None:
-    from oei_advisor.perf.tables import reproduce
+    from oei_advisor.perf.thesis_tables import reproduce
 
     rows = reproduce(corrected())
     marks = {(r.table, r.condition, r.quantity): r.fitted for r in rows}

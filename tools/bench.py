@@ -415,7 +415,7 @@ def bench_player_timing() -> None:
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rclpy.serialization import serialize_message
 
-    from oei_advisor.bag.qos import OfferedQos
+    from oei_advisor.bag.offered_qos import OfferedQos
     from oei_advisor.bag.writer import BagWriter
 
     tmp = Path(tempfile.mkdtemp(prefix="oei_bench_timing_"))
@@ -462,7 +462,7 @@ def bench_writer() -> None:
     from rosbags.rosbag2 import StoragePlugin, Writer
 
     from oei_advisor.bag.msgdefs import full_definition
-    from oei_advisor.bag.qos import OfferedQos
+    from oei_advisor.bag.offered_qos import OfferedQos
     from oei_advisor.bag.writer import BagWriter
 
     n, t0 = 100_000, 1_800_000_000_000_000_000

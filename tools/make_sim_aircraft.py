@@ -15,8 +15,8 @@ import shutil
 import tempfile
 
 from oei_advisor.sim.aircraft_737_300 import AIRCRAFT_NAME, build
-from oei_advisor.sim.calibration import default_root, fit_drag_scale, leave_one_out, sim_rows
 from oei_advisor.sim.jsbsim_model import SHIPPED_AIRCRAFT_DIR
+from oei_advisor.sim.manual_fit import default_root, fit_drag_scale, leave_one_out, sim_rows
 
 
 def main() -> int:

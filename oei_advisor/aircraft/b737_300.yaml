@@ -248,7 +248,7 @@ variants:
     # backwards with altitude. `bilinear` remains selectable for comparison.
     table_interpolation: smooth
     sfc_thrust_basis: thrust_required
-    # Refit (oei-perf calibrate, oei_advisor/perf/calibration.py) so that thrust, drag and fuel
+    # Refit (oei-perf calibrate, oei_advisor/perf/refit.py) so that thrust, drag and fuel
     # burn are each right on their own: CD0, cf, the SFC θ-exponent and Mdd by least squares
     # on the nine manual rows (Tables 21-22, read at their 60 t entry, 3 %), OpenAP's 737-300
     # L/D at the four AEO rows (5 %), the CFM56-3 cruise TSFC 0.667 /h (5 %) and ICAO's

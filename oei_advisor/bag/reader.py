@@ -26,7 +26,7 @@ from oei_advisor.bag.mcap_records import (
     summary_start_problem,
 )
 from oei_advisor.bag.mcap_records import records as mcap_records
-from oei_advisor.bag.qos import OfferedQos, parse_profiles
+from oei_advisor.bag.offered_qos import OfferedQos, parse_profiles
 
 
 class BagError(ValueError):

@@ -23,7 +23,7 @@ import yaml
 from mcap.writer import CompressionType, Writer
 
 from oei_advisor.bag.msgdefs import full_definition
-from oei_advisor.bag.qos import OfferedQos, dump_profiles
+from oei_advisor.bag.offered_qos import OfferedQos, dump_profiles
 
 ROSBAG2_VERSION = 9
 ROS_DISTRO = "jazzy"

@@ -225,7 +225,7 @@ def _summarise(bag: Path, out: Path, achieved: float, rtf: float, t_wall: float,
     from rich.table import Table
 
     from oei_advisor.report.mission_report import summary_rows, write_report
-    from oei_advisor.ros.mission_bag import analyse
+    from oei_advisor.ros.mission_loader import analyse
 
     summary = analyse(bag)
     pace = pace_line(achieved, rtf, max(summary.recorder_lost, 0))

@@ -48,7 +48,7 @@ def _clean(obj: Any) -> Any:
 
 
 def cmd_tables(args: argparse.Namespace) -> int:
-    from oei_advisor.perf.tables import reproduce
+    from oei_advisor.perf.thesis_tables import reproduce
 
     model = PerformanceModel(load_aircraft(args.aircraft), args.model)
     day = check_delta_isa(args.isa_dev_k, "--isa-dev-k")
@@ -249,7 +249,7 @@ def point_table(p: PointAnalysis, args: argparse.Namespace):
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
-    from oei_advisor.cli.plots import write_all
+    from oei_advisor.cli.perf_plots import write_all
 
     aircraft = load_aircraft(args.aircraft)
     day = check_delta_isa(args.isa_dev_k, "--isa-dev-k")
@@ -281,7 +281,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def cmd_calibrate(args: argparse.Namespace) -> int:
-    from oei_advisor.perf.calibration import calibrate, calibrate_max_continuous
+    from oei_advisor.perf.refit import calibrate, calibrate_max_continuous
 
     aircraft = load_aircraft(args.aircraft)
     cal = calibrate(args.model, aircraft)

@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 from oei_advisor.bag.reader import BagError, bag_files, footer_problems
-from oei_advisor.ros.mission_bag import TOPICS
+from oei_advisor.ros.mission_loader import TOPICS
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -51,7 +51,7 @@ def main(argv: list[str] | None = None) -> int:
             raise BagError(f"{args.bag}: no MCAP file")
         damage = footer_problems(args.bag)
         from oei_advisor.report.mission_report import summary_rows, write_report
-        from oei_advisor.ros.mission_bag import analyse_mission, load_mission
+        from oei_advisor.ros.mission_loader import analyse_mission, load_mission
 
         data = load_mission(args.bag, renames, advise_offline=not args.no_offline,
                             damage=damage)

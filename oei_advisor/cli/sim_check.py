@@ -34,7 +34,7 @@ from oei_advisor.cli.sim_turns import print_turns, run_turns
 from oei_advisor.perf.atmosphere import FT_TO_M, NM_TO_M, isa
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.point import analyse_point
-from oei_advisor.sim.calibration import sim_rows
+from oei_advisor.sim.manual_fit import sim_rows
 from oei_advisor.sim.steady import SteadyFlight
 
 OPTIMUM_TOLERANCE = 0.02                # issue 13: advised optima within 2 % of the sim's
@@ -112,7 +112,7 @@ def _trim_check(flight: SteadyFlight, model: PerformanceModel, altitude_ft: floa
 
 
 def _manual_rows() -> list[dict]:
-    """The sim against the flight manual's rows (sim/calibration.py's comparison)."""
+    """The sim against the flight manual's rows (sim/manual_fit.py's comparison)."""
     return [{"altitude_ft": r.row.altitude_ft, "mach": r.row.mach,
              "engine_out": r.row.engine_out, "manual_sr_nm_per_kg": r.row.specific_range_nmpkg,
              "sim_sr_nm_per_kg": r.sim_nmpkg, "deviation": r.deviation} for r in sim_rows()]

@@ -20,7 +20,7 @@ import tempfile
 import numpy as np
 
 from oei_advisor.sim.aircraft_737_300 import DRAG_SCALE, SimCalibration, build
-from oei_advisor.sim.calibration import default_root
+from oei_advisor.sim.manual_fit import default_root
 
 FACTOR_TOLERANCE = 0.01
 SETTLE_S = 300.0

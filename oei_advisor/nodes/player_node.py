@@ -21,7 +21,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from oei_advisor.bag.qos import OfferedQos
+from oei_advisor.bag.offered_qos import OfferedQos
 from oei_advisor.bag.reader import Bag, BagError, read_bag
 from oei_advisor.nodes.cli_args import split_args
 from oei_advisor.ros.conversions import s_to_stamp

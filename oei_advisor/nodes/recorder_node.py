@@ -35,7 +35,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from oei_advisor.bag.msgdefs import MessageDefinitionError
-from oei_advisor.bag.qos import OfferedQos
+from oei_advisor.bag.offered_qos import OfferedQos
 from oei_advisor.bag.writer import BagWriter, SplitPolicy
 from oei_advisor.nodes.cli_args import split_args
 from oei_advisor.ros.message_types import message_class

@@ -127,6 +127,22 @@ class AffineLateralTrim:
         return LateralTrim(beta, da, dr, phi, side)
 
 
+def _bank_held(a: AeroData, phi: np.ndarray) -> tuple[tuple, tuple]:
+    """Eq. 20 with the bank given: (β, δa, δr, CY) = per_w·W/qS + slope·C_N,T, where
+    per_w = inv[:, 0]·(-sin φ) and CY = -W/qS sin φ whatever C_N,T."""
+    inv = _inverse(a, "bank")
+    g = -np.sin(phi)
+    return (*(inv[i, 0] * g for i in range(3)), g), (*(-inv[i, 2] for i in range(3)), 0.0)
+
+
+def _sideslip_held_slope(a: AeroData) -> tuple:
+    """Eq. 20 at zero sideslip: (β, δa, δr, CY) per unit C_N,T (φ solved from the side
+    force): β = 0, (δa, δr) = -inv[:, 1], CY = (Cyδa, Cyδr)·(δa, δr)."""
+    inv = _inverse(a, "zero_sideslip")
+    da1, dr1 = -inv[0, 1], -inv[1, 1]
+    return 0.0, da1, dr1, a.cy_delta_a_per_rad * da1 + a.cy_delta_r_per_rad * dr1
+
+
 def lateral_trim_affine(
     a: AeroData,
     weight_over_qs: ArrayLike,
@@ -146,10 +162,7 @@ def lateral_trim_affine(
     if bank_rad is not None:
         phi = np.asarray(bank_rad, dtype=float)
         inv = _inverse(a, "bank")
-        g = -np.sin(phi)
-        # the side-force row: CY = -W/qS sin φ whatever C_N,T
-        per_w = (*(inv[i, 0] * g for i in range(3)), g)
-        slope = (*(-inv[i, 2] for i in range(3)), 0.0)
+        per_w, slope = _bank_held(a, phi)
         if np.any(cl_t):
             const = (*(-inv[i, 1] * cl_t for i in range(3)), 0.0 * cl_t)
     else:
@@ -157,9 +170,8 @@ def lateral_trim_affine(
         phi = None
         inv = _inverse(a, "zero_sideslip")
         r0, r1 = -cl_t - a.cl_beta_per_rad * beta, -a.cn_beta_per_rad * beta
-        da1, dr1 = -inv[0, 1], -inv[1, 1]
         per_w = (0.0, 0.0, 0.0, 0.0)
-        slope = (0.0, da1, dr1, cy[1] * da1 + cy[2] * dr1)
+        slope = _sideslip_held_slope(a)
         if np.any(beta) or np.any(cl_t):
             da0 = inv[0, 0] * r0 + inv[0, 1] * r1
             dr0 = inv[1, 0] * r0 + inv[1, 1] * r1
@@ -178,16 +190,10 @@ def lateral_trim_affine_rows(a: AeroData, weight_over_qs: np.ndarray,
     bank = np.asarray(bank_rad, dtype=float)
     zs = np.isnan(bank)
     phi = np.where(zs, 0.0, bank)
-    g = -np.sin(phi)
-    inv3, inv2 = _inverse(a, "bank"), _inverse(a, "zero_sideslip")
-    cy = (a.cy_beta_per_rad, a.cy_delta_a_per_rad, a.cy_delta_r_per_rad)
-    # bank given: (β, δa, δr) = inv3[:, 0]·(-W/qS sin φ) - inv3[:, 2]·C_N,T; CY = -W/qS sin φ
-    # zero sideslip: (δa, δr) = -inv2[:, 1]·C_N,T, β = 0, CY = (Cyδa, Cyδr)·(δa, δr)
-    zs_slope = (0.0, -inv2[0, 1], -inv2[1, 1])
-    zs_side = cy[1] * zs_slope[1] + cy[2] * zs_slope[2]
-    per_w = (*(np.where(zs, 0.0, inv3[i, 0] * g) for i in range(3)), np.where(zs, 0.0, g))
-    slope = (*(np.where(zs, zs_slope[i], -inv3[i, 2]) for i in range(3)),
-             np.where(zs, zs_side, 0.0))
+    bank_per_w, bank_slope = _bank_held(a, phi)
+    zs_slope = _sideslip_held_slope(a)
+    per_w = tuple(np.where(zs, 0.0, x) for x in bank_per_w)
+    slope = tuple(np.where(zs, z, b) for z, b in zip(zs_slope, bank_slope, strict=True))
     return AffineLateralTrim(per_w, None, slope, w, phi, zs if zs.any() else None)
 
 

@@ -6,7 +6,7 @@ from typing import Any
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from oei_advisor.bag.qos import OfferedQos
+from oei_advisor.bag.offered_qos import OfferedQos
 
 
 def from_rclpy(profile: Any) -> OfferedQos:

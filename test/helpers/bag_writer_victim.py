@@ -6,7 +6,7 @@ import time
 from oei_advisor_msgs.msg import AirData
 from rclpy.serialization import serialize_message
 
-from oei_advisor.bag.qos import OfferedQos
+from oei_advisor.bag.offered_qos import OfferedQos
 from oei_advisor.bag.writer import BagWriter
 
 w = BagWriter(sys.argv[1], flush_period_s=0.2)

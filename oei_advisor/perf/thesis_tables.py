@@ -172,7 +172,7 @@ def _manual_rows(model: PerformanceModel) -> list[Row]:
         rows.append(Row(str(r.table), c, "thesis's own S.R vs manual", "nm/kg",
                         r.thesis_specific_range_nmpkg, r.specific_range_nmpkg))
     if calibrated:
-        from oei_advisor.perf.calibration import leave_one_out
+        from oei_advisor.perf.refit import leave_one_out
         for loo in leave_one_out(model.variant.name, model.aircraft):
             r = loo.row
             rows.append(Row(str(r.table), f"{r.altitude_ft:.0f} ft M{r.mach} "
