@@ -43,6 +43,7 @@ setup(
             "oei-sim-check = oei_advisor.cli.sim_check:main",
             "oei-report = oei_advisor.cli.report:main",
             "oei-foxglove = oei_advisor.nodes.foxglove_node:main",
+            "oei-ctl = oei_advisor.cli.ctl:main",
         ],
     },
 )

@@ -89,6 +89,9 @@ def test_evaluate_applies_the_same_validity_rules(node):
     bad_objective = _evaluate(h, objective=7)
     assert bad_objective.speed.status.validity == AdvisoryStatus.INVALID
     assert "not evaluated" in bad_objective.speed.status.reason
+    # for people, not Python's "7 is not a valid Objective"
+    assert "objective 7: expected 0 (range) or 1 (endurance)" in \
+        bad_objective.speed.status.reason, bad_objective.speed.status.reason
 
 
 def test_evaluate_does_not_disturb_the_live_advisories(node):

@@ -295,6 +295,12 @@ class AdvisorRuntime:
                       f"{len(req.engine_operative)} engines, the aircraft has {engines}")
             resp.speed, resp.trim, resp.turn, _ = invalid_msgs(reason, now_s, self.frame_id)
             return resp
+        if req.objective not in (o.value for o in Objective):
+            # said for people: "7 is not a valid Objective" is Python's, not an answer
+            reason = (f"what-if not evaluated: objective {req.objective}: expected 0 (range) "
+                      f"or 1 (endurance)")
+            resp.speed, resp.trim, resp.turn, _ = invalid_msgs(reason, now_s, self.frame_id)
+            return resp
         try:
             objective = Objective(int(req.objective))
             air, eng = what_if_inputs(req, now_s, advisor.aircraft.propulsion.engine_sides)
