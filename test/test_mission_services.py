@@ -243,5 +243,6 @@ def test_evaluate_bounds_the_request_by_the_aircraft(node, count):
     _, h = node
     resp = _evaluate(h, operative=[True] * count)
     assert resp.speed.status.validity == AdvisoryStatus.INVALID
-    assert f"lists {count} engines, the aircraft has 2" in resp.speed.status.reason
+    listed = "1 engine" if count == 1 else f"{count} engines"          # for people
+    assert f"lists {listed}, the aircraft has 2" in resp.speed.status.reason
     assert _evaluate(h).speed.status.validity == AdvisoryStatus.VALID

@@ -85,7 +85,7 @@ def test_a_fresh_wind_is_used_and_named():
 
 
 @pytest.mark.parametrize("wind,needle,degraded", [
-    (WindInput(99.0, 1e300, 0.0), "beyond 150 m/s", True),
+    (WindInput(99.0, 1e300, 0.0), "beyond 292 kt", True),      # W2: 150 m/s, said in kt
     (WindInput(99.0, float("nan"), 0.0), "east is nan", True),
     (WindInput(80.0, 0.0, 20.0), "older than the air data", False),
 ])
@@ -193,7 +193,7 @@ def test_patrol_refuses_impossible_requests(model, change, needle):
 def test_a_headwind_beyond_any_wind_is_refused_and_a_strong_one_costs_fuel(model):
     beyond = plan_patrol(model, PatrolRequest(60_000.0, 12_000.0, 1_441.0, 7_620.0, H, 1e5,
                                               1e5, headwind_to_base_mps=-400.0))
-    assert not beyond.feasible and "beyond 150 m/s" in beyond.reason
+    assert not beyond.feasible and "beyond 292 kt" in beyond.reason   # 150 m/s
     calm = plan_patrol(model, PatrolRequest(60_000.0, 12_000.0, 1_441.0, 0.0, H, 1e5, 1e5))
     gale = plan_patrol(model, PatrolRequest(60_000.0, 12_000.0, 1_441.0, 0.0, H, 1e5, 1e5,
                                             headwind_to_station_mps=145.0))

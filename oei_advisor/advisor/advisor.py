@@ -40,6 +40,7 @@ from oei_advisor.enums import Objective, Validity
 from oei_advisor.perf.envelope import best_glide_tas_mps
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.turning import TurnSide
+from oei_advisor.units import kt
 
 
 class Advisor:
@@ -189,7 +190,7 @@ class Advisor:
         if assessment.all_out:
             glide = best_glide_tas_mps(self.model, air.pressure_altitude_m, air.mach,
                                        eng.gross_mass_kg)
-            reason = (f"both engines out: no powered advisory; best glide {glide:.0f} m/s TAS "
+            reason = (f"both engines out: no powered advisory; best glide {kt(glide)} TAS "
                       f"(clean, both windmilling)")
             adv = self.invalid_advisories(now_s, reason, stamp, operative, diagnostics, pf)
             return replace(adv, speed=replace(adv.speed, best_glide_tas_mps=glide))

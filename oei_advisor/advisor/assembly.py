@@ -18,6 +18,7 @@ from oei_advisor.advisor.advisories import (
 from oei_advisor.advisor.analysis_cache import Analysis
 from oei_advisor.advisor.config import AdvisorConfig
 from oei_advisor.advisor.engine_out import EngineAssessment
+from oei_advisor.advisor.input_checks import engines_listed
 from oei_advisor.advisor.inputs import AirDataInput
 from oei_advisor.advisor.perf_factor import PerfFactorEstimator
 from oei_advisor.enums import Objective, Validity
@@ -27,6 +28,7 @@ from oei_advisor.perf.driftdown import drift_down_profile
 from oei_advisor.perf.envelope import SpeedEnvelope
 from oei_advisor.perf.point import PointAnalysis, TrimState, trim_elsewhere, trim_of
 from oei_advisor.perf.thrust_assurance import UNSEEN_THRUST_DEFICIT_FRACTION
+from oei_advisor.units import ft, kt
 
 TRIM_MEMO_MACHS = 16      # present-speed trims kept per solution
 
@@ -39,9 +41,10 @@ def target(point: PointAnalysis, objective: Objective, assessment: EngineAssessm
     if dd.holdable and chosen.feasible:
         return chosen.mach, point.altitude_m, Validity.VALID
     if not dd.holdable:
-        notes.append(f"altitude cannot be held on {assessment.operative.count(True)} "
-                     f"engine(s): drift down to {dd.target_altitude_m:.0f} m at "
-                     f"M{dd.target_mach:.3f} ({dd.target_tas_mps:.0f} m/s TAS there)")
+        on = engines_listed(assessment.operative.count(True))
+        notes.append(f"altitude cannot be held on {on}: drift down to "
+                     f"{ft(dd.target_altitude_m)} at M{dd.target_mach:.3f} "
+                     f"({kt(dd.target_tas_mps)} TAS there)")
         return dd.target_mach, dd.target_altitude_m, Validity.VALID
     notes.append("no sustainable speed at this altitude and mass")
     return float("nan"), point.altitude_m, Validity.DEGRADED
@@ -57,20 +60,20 @@ def present_speed_notes(air: AirDataInput, env: SpeedEnvelope, holdable: bool = 
     validity = Validity.VALID
     if holdable and math.isfinite(env.max_level_mach) and not env.max_level_capped and \
             air.mach > env.max_level_mach:
-        notes.append(f"present speed M{air.mach:.3f} ({v:.0f} m/s) is above Vmax "
-                     f"M{env.max_level_mach:.3f} ({env.max_level_mach * a:.0f} m/s), the "
+        notes.append(f"present speed M{air.mach:.3f} ({kt(v)}) is above Vmax "
+                     f"M{env.max_level_mach:.3f} ({kt(env.max_level_mach * a)}), the "
                      f"thrust-limited level-flight speed: it cannot be held level")
         validity = Validity.DEGRADED
     if holdable and math.isfinite(env.min_level_mach) and air.mach < env.min_level_mach:
-        notes.append(f"present speed M{air.mach:.3f} ({v:.0f} m/s) is below Vmin "
-                     f"M{env.min_level_mach:.3f} ({env.min_level_mach * a:.0f} m/s), the "
+        notes.append(f"present speed M{air.mach:.3f} ({kt(v)}) is below Vmin "
+                     f"M{env.min_level_mach:.3f} ({kt(env.min_level_mach * a)}), the "
                      f"thrust-limited level-flight speed: it cannot be held level")
         validity = Validity.DEGRADED
     if math.isfinite(env.vmca_mach) and air.mach < env.vmca_mach:
-        notes.append(f"present speed {v:.0f} m/s is below Vmca {env.vmca_mach * a:.0f} m/s")
+        notes.append(f"present speed {kt(v)} is below Vmca {kt(env.vmca_mach * a)}")
     if air.mach < env.stall_mach:
-        notes.append(f"present speed {v:.0f} m/s is below the clean stall speed "
-                     f"{env.stall_mach * a:.0f} m/s")
+        notes.append(f"present speed {kt(v)} is below the clean stall speed "
+                     f"{kt(env.stall_mach * a)}")
         validity = Validity.DEGRADED
     if air.mach > env.max_operating_mach:
         notes.append(f"present speed M{air.mach:.3f} is above Vmo/Mmo "
@@ -88,8 +91,8 @@ def assurance_note(point: PointAnalysis, target_mach: float) -> str:
     cause = (f"the live engine {100 * UNSEEN_THRUST_DEFICIT_FRACTION:.0f} % weak, which no "
              f"fuel-flow factor shows, and the perf factor as drag")
     if point.altitude_m > point.assured_ceiling_m:
-        return (f"the altitude is above the assured ceiling {point.assured_ceiling_m:.0f} m "
-                f"({cause}); the model's ceiling is {point.ceiling_m:.0f} m")
+        return (f"the altitude is above the assured ceiling {ft(point.assured_ceiling_m)} "
+                f"({cause}); the model's ceiling is {ft(point.ceiling_m)}")
     assured = point.envelope.assured_max_level_mach
     above = [f"{label} M{mach:.3f}" for label, mach in (
         ("the target", target_mach), ("best range", point.best_range.mach),

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from oei_advisor.advisor.input_checks import engines_listed
 from oei_advisor.advisor.inputs import SIDE_LEFT, SIDE_RIGHT, EngineInput, EngineStateInput
 from oei_advisor.perf.model import EngineOut
 
@@ -187,7 +188,8 @@ def assess_engines_in_full(state: EngineStateInput, engine_count: int = 2,
     memory = memory or {}
     if len(state.engines) != engine_count:
         return EngineAssessment(None, (), False, (
-            f"engine_state lists {len(state.engines)} engines, the aircraft has {engine_count}",))
+            f"engine_state lists {engines_listed(len(state.engines))}, the aircraft has "
+            f"{engine_count}",))
     said: dict[str, list[str]] = {"problem": [], "note": [], "transient": [], "": []}
     sides = sorted(e.side for e in state.engines)
     if sides != [SIDE_LEFT, SIDE_RIGHT]:

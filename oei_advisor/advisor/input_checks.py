@@ -58,6 +58,7 @@ from oei_advisor.advisor.inputs import (
 )
 from oei_advisor.aircraft.loader import Aircraft
 from oei_advisor.perf.atmosphere import GAMMA_AIR, R_AIR_JPKGK, isa_temperature_k
+from oei_advisor.units import fpm, ft, kt
 
 # The model's altitude range: ISA is coded to 20 km, the thrust table ends at 45 kft; the
 # engine charts and drag polar are for flight, so below -300 m is not an air-data value.
@@ -75,6 +76,11 @@ ISA_DEVIATION_RANGE_K = (-60.0, 50.0)
 ASSUMED_DELTA_ISA_K = 10.0      # rule T1: no temperature, the manual's ISA+10 band
 TAS_CONSISTENCY = 0.03          # rule T3
 WIND_TIMEOUT_S = 10.0      # an FMS wind estimate updates at about 1 Hz; older is not the wind
+
+
+def engines_listed(n: int) -> str:
+    """"1 engine", "3 engines": the count as people write it."""
+    return f"{n} engine{'' if n == 1 else 's'}"
 
 
 def check_stamp(topic: str, stamp_s: float, reference_s: float | None,
@@ -128,16 +134,16 @@ def check_air_data(air: AirDataInput) -> list[str]:
         return [f"air_data: {p}" for p in problems]
     lo, hi = ALTITUDE_RANGE_M
     if not lo <= air.pressure_altitude_m <= hi:
-        problems.append(f"air_data: pressure altitude {air.pressure_altitude_m:.6g} m is outside "
-                        f"the model's range [{lo:.0f}, {hi:.0f}] m")
+        problems.append(f"air_data: pressure altitude {ft(air.pressure_altitude_m)} is outside "
+                        f"the model's range {ft(lo)} ... {ft(hi)}")
     if not MACH_RANGE[0] < air.mach <= MACH_RANGE[1]:
         problems.append(f"air_data: Mach {air.mach:.3f} is outside (0, {MACH_RANGE[1]}]")
     if abs(air.roll_rad) > MAX_ROLL_RAD:
         problems.append(f"air_data: roll {math.degrees(air.roll_rad):.3g}° is beyond ±90°: "
                         f"not level flight, or a failed attitude sensor")
     if abs(air.vertical_speed_mps) > MAX_VERTICAL_SPEED_MPS:
-        problems.append(f"air_data: vertical speed {air.vertical_speed_mps:.3g} m/s is beyond "
-                        f"±{MAX_VERTICAL_SPEED_MPS:.0f} m/s")
+        problems.append(f"air_data: vertical speed {fpm(air.vertical_speed_mps)} is beyond "
+                        f"±{fpm(MAX_VERTICAL_SPEED_MPS)}")
     return problems
 
 
@@ -148,15 +154,15 @@ def check_wind(wind: WindInput) -> list[str]:
         return [f"wind: {p}" for p in problems]
     speed = math.hypot(wind.east_mps, wind.north_mps)
     if speed > MAX_WIND_MPS:
-        return [f"wind: {speed:.4g} m/s is beyond {MAX_WIND_MPS:.0f} m/s"]
+        return [f"wind: {kt(speed)} is beyond {kt(MAX_WIND_MPS)}"]
     return []
 
 
 def check_airspeed(tas_mps: float, stall_tas_mps: float) -> list[str]:
     """Rule A3: an airspeed under half the stall speed is not flight (or not a sensor)."""
     if tas_mps < MIN_AIRSPEED_OVER_STALL * stall_tas_mps:
-        return [f"air_data: airspeed {tas_mps:.3g} m/s is below half the stall speed "
-                f"({stall_tas_mps:.0f} m/s): not in flight, or a failed air-data sensor"]
+        return [f"air_data: airspeed {kt(tas_mps)} is below half the stall speed "
+                f"({kt(stall_tas_mps)}): not in flight, or a failed air-data sensor"]
     return []
 
 
@@ -218,7 +224,7 @@ def check_engines_in_full(state: EngineStateInput, aircraft: Aircraft) -> list[s
     """Rules E2 and E3, every breach in words."""
     p = aircraft.propulsion
     if len(state.engines) != p.engine_count:
-        return [f"engine_state lists {len(state.engines)} engines, the aircraft has "
+        return [f"engine_state lists {engines_listed(len(state.engines))}, the aircraft has "
                 f"{p.engine_count}"]
     problems: list[str] = []
     indices = [e.index for e in state.engines]
@@ -261,8 +267,8 @@ def check_flight_condition(aircraft: Aircraft, altitude_m: float, mass_kg: float
     problems = check_masses(mass_kg, fuel_mass_kg, aircraft, topic="condition")
     lo, hi = ALTITUDE_RANGE_M
     if not (math.isfinite(altitude_m) and lo <= altitude_m <= hi):
-        problems.append(f"condition: pressure altitude {altitude_m:.6g} m is outside the "
-                        f"model's range [{lo:.0f}, {hi:.0f}] m")
+        problems.append(f"condition: pressure altitude {ft(altitude_m)} is outside the "
+                        f"model's range {ft(lo)} ... {ft(hi)}")
     return problems
 
 
@@ -287,13 +293,13 @@ def isa_deviation(air: AirDataInput) -> tuple[float, str, str]:
     lo, hi = ISA_DEVIATION_RANGE_K
     if not lo <= delta <= hi:
         return math.nan, (f"air_data: static temperature {t:.6g} K is ISA{delta:+.4g} K at "
-                          f"{air.pressure_altitude_m:.0f} m, outside ISA{lo:+.0f}...ISA{hi:+.0f} "
+                          f"{ft(air.pressure_altitude_m)}, outside ISA{lo:+.0f}...ISA{hi:+.0f} "
                           f"K"), ""
     tas = air.true_airspeed_mps
     if math.isfinite(tas) and math.isfinite(air.mach) and t > 0:
         expected = air.mach * math.sqrt(GAMMA_AIR * R_AIR_JPKGK * t)
         if expected > 0 and abs(tas / expected - 1.0) > TAS_CONSISTENCY:
-            return math.nan, (f"air_data: true airspeed {tas:.4g} m/s disagrees with Mach "
-                              f"{air.mach:.3f} at {t:.1f} K ({expected:.4g} m/s) by more than "
+            return math.nan, (f"air_data: true airspeed {kt(tas)} disagrees with Mach "
+                              f"{air.mach:.3f} at {t:.1f} K ({kt(expected)}) by more than "
                               f"{TAS_CONSISTENCY:.0%}"), ""
     return delta, "", ""

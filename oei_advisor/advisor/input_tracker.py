@@ -149,7 +149,9 @@ class InputTracker:
             problems += check_airspeed(air.mach * atm.speed_of_sound_mps,
                                        float(self.model.stall_tas_mps(atm.density_kgpm3,
                                                                       eng.gross_mass_kg)))
-        return problems
+        # a breach two rules find (the engine count: the value rules and the assessment) is
+        # said once
+        return list(dict.fromkeys(problems))
 
     def wind_use(self, air: AirDataInput) -> WindUse:
         """Rules W1-W3 and the headwind along the heading. No wind input: still air, no note."""

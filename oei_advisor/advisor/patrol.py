@@ -26,6 +26,7 @@ from oei_advisor.perf.cruise import optimum_of
 from oei_advisor.perf.envelope import drift_down_of, envelope_of
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.solution import FlightCondition, solve
+from oei_advisor.units import ft, kt
 from oei_advisor.wind import quantised_headwind_mps
 
 MASS_STEP_KG = 500.0            # the step of the integration (Eq. 32-35)
@@ -159,10 +160,10 @@ def request_problem(model: PerformanceModel, r: PatrolRequest) -> str:
         return "distances must not be negative"
     for hw in (r.headwind_to_station_mps, r.headwind_to_base_mps):
         if abs(hw) > MAX_WIND_MPS:
-            return f"headwind {hw:.4g} m/s is beyond {MAX_WIND_MPS:.0f} m/s"
+            return f"headwind {kt(hw)} is beyond {kt(MAX_WIND_MPS)}"
     for h in (r.cruise_pressure_altitude_m, r.station_pressure_altitude_m):
         if not -300.0 <= h <= 12_500.0:
-            return f"altitude {h:.0f} m is outside the model's range"
+            return f"altitude {ft(h)} is outside the model's range"
     return check_delta_isa(r.delta_isa_k)
 
 
@@ -210,7 +211,7 @@ def plan_patrol(model: PerformanceModel, r: PatrolRequest) -> PatrolPlan:
                           (back, r.headwind_to_base_mps, "home")):
         if not leg.flyable.any() or leg.distance_m[-1] <= 0:
             return PatrolPlan(False, f"no best-range speed at the cruise altitude {name} "
-                                     f"(headwind {hw:.0f} m/s)")
+                                     f"(headwind {kt(hw)})")
     on_station = out.mass_after(m0, r.distance_to_station_m)
     leave_station = back.mass_before(at_base, r.distance_station_to_base_m)
     transit = m0 - on_station

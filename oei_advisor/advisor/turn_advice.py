@@ -31,6 +31,7 @@ import numpy as np
 
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.turning import SideMargins, TurnMargins, TurnSide, turn_margins
+from oei_advisor.units import kt
 
 WIDE_MARGIN = 0.5          # both sides keep at least half of each control's travel
 EITHER_TOLERANCE = 0.01    # margins closer than 1 % of the travel (0.15° of rudder): either
@@ -71,7 +72,7 @@ def _deg(x: float) -> str:
 def _describe(m: TurnMargins) -> str:
     """Both turns in numbers: rudder, aileron and margin each side."""
     left, right = m.left, m.right
-    return (f"a {math.degrees(m.bank_rad):.0f}° level turn at {m.tas_mps:.0f} m/s, zero "
+    return (f"a {math.degrees(m.bank_rad):.0f}° level turn at {kt(m.tas_mps)}, zero "
             f"sideslip, needs rudder {_deg(left.rudder_rad)} left / {_deg(right.rudder_rad)} "
             f"right, aileron {_deg(left.aileron_rad)} / {_deg(right.aileron_rad)} (margins "
             f"{100 * left.margin_fraction:.0f} % / {100 * right.margin_fraction:.0f} %)")
@@ -83,7 +84,7 @@ def _thesis_note(m: TurnMargins) -> str:
     if not (math.isfinite(left) or math.isfinite(right)):
         return ""
     return (f"; straight flight held at that bank (§6.5.3, not a turn) would need "
-            f"{left:.0f} m/s left / {right:.0f} m/s right")
+            f"{kt(left)} left / {kt(right)} right")
 
 
 def _why(m: TurnMargins, side: TurnSide) -> str:
@@ -107,8 +108,8 @@ def recommend_turn(m: TurnMargins, previous: TurnSide | None = None) -> TurnReco
         return TurnRecommendation(
             TurnSide.NONE, left, right,
             f"neither side can hold a {math.degrees(m.bank_rad):.0f}° level turn at "
-            f"{m.tas_mps:.0f} m/s (slowest: left {left.turn_min_tas_mps:.0f} m/s, "
-            f"{left.turn_limit or 'no limit found'}; right {right.turn_min_tas_mps:.0f} m/s, "
+            f"{kt(m.tas_mps)} (slowest: left {kt(left.turn_min_tas_mps)}, "
+            f"{left.turn_limit or 'no limit found'}; right {kt(right.turn_min_tas_mps)}, "
             f"{right.turn_limit or 'no limit found'}): {described}")
     if left.held != right.held:
         side = TurnSide.LEFT if left.held else TurnSide.RIGHT

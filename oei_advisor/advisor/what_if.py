@@ -13,6 +13,7 @@ from oei_advisor.advisor.config import DEFAULT_WHAT_IF_MACH, AdvisorConfig
 from oei_advisor.advisor.input_checks import MACH_RANGE, MAX_WIND_MPS
 from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput
 from oei_advisor.enums import Objective
+from oei_advisor.units import kt
 
 if TYPE_CHECKING:
     from oei_advisor.advisor.advisor import Advisor
@@ -23,7 +24,7 @@ def request_problem(air: AirDataInput, headwind: float) -> str:
     Mach (rule A1; exactly 0 is "at the advised speed", a NaN, an infinity or a negative
     number is a bad request, never that)."""
     if not (math.isfinite(headwind) and abs(headwind) <= MAX_WIND_MPS):
-        return f"what-if headwind {headwind:.4g} m/s is beyond ±{MAX_WIND_MPS:.0f} m/s"
+        return f"what-if headwind {kt(headwind)} is beyond ±{kt(MAX_WIND_MPS)}"
     if air.mach != 0.0 and not (math.isfinite(air.mach) and
                                 MACH_RANGE[0] < air.mach <= MACH_RANGE[1]):
         return (f"what-if Mach {air.mach:.4g} is outside (0, {MACH_RANGE[1]}] (0 = at the "

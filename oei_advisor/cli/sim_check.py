@@ -34,6 +34,7 @@ from oei_advisor.cli.sim_turns import print_turns, run_turns
 from oei_advisor.perf.atmosphere import FT_TO_M, NM_TO_M, isa
 from oei_advisor.perf.model import EngineOut, PerformanceModel
 from oei_advisor.perf.point import analyse_point
+from oei_advisor.sim.jsbsim_model import jsbsim_verbose
 from oei_advisor.sim.manual_fit import sim_rows
 from oei_advisor.sim.steady import SteadyFlight
 
@@ -228,11 +229,15 @@ def build_parser() -> argparse.ArgumentParser:
                     help="instead: the advice against sim aircraft that differ from the model "
                          "(oei_advisor.cli.sim_perturb; 6,000 ft, 55 t, right engine out)")
     ap.add_argument("--json", action="store_true", help="print the result as JSON")
+    ap.add_argument("--verbose", action="store_true",
+                    help="let JSBSim's banner and trim messages through (on stderr)")
     return ap
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.verbose:
+        jsbsim_verbose()
     if args.perturb:
         names = list(PERTURBATIONS) if args.perturb == "all" else [args.perturb]
         results = [run_perturbation(n) for n in names]

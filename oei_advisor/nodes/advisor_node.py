@@ -42,6 +42,7 @@ from rclpy.qos import (
 
 from oei_advisor.advisor.advisor import Advisor
 from oei_advisor.advisor.config import AdvisorConfig
+from oei_advisor.advisor.input_checks import engines_listed
 from oei_advisor.advisor.patrol import PatrolPlan, plan_patrol
 from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft
 from oei_advisor.enums import Objective
@@ -292,7 +293,8 @@ class AdvisorRuntime:
             # bounded by the aircraft before any work: a 10^6-element request held the node
             # (and the live advice) for seconds while it built and judged a million engines
             reason = (f"what-if not evaluated: engine_operative lists "
-                      f"{len(req.engine_operative)} engines, the aircraft has {engines}")
+                      f"{engines_listed(len(req.engine_operative))}, the aircraft has "
+                      f"{engines}")
             resp.speed, resp.trim, resp.turn, _ = invalid_msgs(reason, now_s, self.frame_id)
             return resp
         if req.objective not in (o.value for o in Objective):

@@ -52,6 +52,7 @@ from oei_advisor.sim.jsbsim_model import (
     ENGINE_COUNT,
     InitialConditions,
     SimState,
+    jsbsim_verbose,
 )
 from oei_advisor.sim.scenario import Event, ScenarioClock, ScenarioError, load_scenario
 from oei_advisor.sim.sensors import air_data_sample, engine_state_sample
@@ -287,7 +288,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--scenario", default=None, metavar="FILE",
                         help="Play this YAML scenario to its end, then exit (default: none, "
                              "fly the initial conditions until stopped).")
+    parser.add_argument("--verbose", action="store_true",
+                        help="let JSBSim's banner and trim messages through (on stderr)")
     args = parser.parse_args(own)
+    if args.verbose:
+        jsbsim_verbose()
+
     def spin(node: SimBridgeNode) -> None:
         executor = SingleThreadedExecutor()
         executor.add_node(node)

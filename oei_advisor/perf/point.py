@@ -30,6 +30,7 @@ from oei_advisor.perf.solution import (
     solve,
 )
 from oei_advisor.perf.turning import TurnMargins, turn_margins_of
+from oei_advisor.units import ft, kt
 
 
 @dataclass(frozen=True)
@@ -126,17 +127,17 @@ class PointAnalysis:
         at_present = self.trim is not None and self.trim_altitude_m == self.altitude_m
         if at_present and self.drift_down.holdable and not env.max_level_capped and \
                 math.isfinite(env.max_level_mach) and self.trim.mach > env.max_level_mach + 1e-9:
-            out.append(f"M{self.trim.mach:.3f} ({self.trim.tas_mps:.0f} m/s) is above Vmax "
-                       f"M{env.max_level_mach:.3f} ({env.max_level_mach * a:.0f} m/s), the "
+            out.append(f"M{self.trim.mach:.3f} ({kt(self.trim.tas_mps)}) is above Vmax "
+                       f"M{env.max_level_mach:.3f} ({kt(env.max_level_mach * a)}), the "
                        f"thrust-limited level-flight speed: it cannot be held level")
         if at_present and self.drift_down.holdable and math.isfinite(env.min_level_mach) and \
                 self.trim.mach < env.min_level_mach - 1e-9:
-            out.append(f"M{self.trim.mach:.3f} ({self.trim.tas_mps:.0f} m/s) is below Vmin "
-                       f"M{env.min_level_mach:.3f} ({env.min_level_mach * a:.0f} m/s), the "
+            out.append(f"M{self.trim.mach:.3f} ({kt(self.trim.tas_mps)}) is below Vmin "
+                       f"M{env.min_level_mach:.3f} ({kt(env.min_level_mach * a)}), the "
                        f"thrust-limited level-flight speed: it cannot be held level")
         if not self.drift_down.holdable:
-            out.append(f"above the ceiling ({self.ceiling_m:.0f} m): the altitude cannot be "
-                       f"held; drift down to {self.drift_down.target_altitude_m:.0f} m")
+            out.append(f"above the ceiling ({ft(self.ceiling_m)}): the altitude cannot be "
+                       f"held; drift down to {ft(self.drift_down.target_altitude_m)}")
         if not (self.best_range.feasible or self.best_endurance.feasible):
             out.append("no sustainable speed at this altitude and mass")
         if self.trim is not None and self.trim.limiting_surface:

@@ -105,18 +105,33 @@ def prepare_aircraft_dir(workdir: str | Path | None = None, aircraft: str = AIRC
 _LIBC = ctypes.CDLL(None)
 
 
+VERBOSE_ENV = "OEI_JSBSIM_VERBOSE"     # set (to 1) by the tools' --verbose
+
+
+def jsbsim_verbose(on: bool = True) -> None:
+    """Let JSBSim's banner, load and trim messages through (to stderr), here and in the
+    processes this one starts."""
+    os.environ[VERBOSE_ENV] = "1" if on else "0"
+
+
 @contextlib.contextmanager
-def _stdout_to_stderr() -> Iterator[None]:
+def _jsbsim_chatter() -> Iterator[None]:
+    """JSBSim prints its banner, its load messages and a failed trim's explanation on the C
+    stdout, which would corrupt a tool's output (JSON, tables): they go to /dev/null, or to
+    stderr with ``--verbose`` (OEI_JSBSIM_VERBOSE=1)."""
     sys.stdout.flush()
     saved = os.dup(1)
+    verbose = os.environ.get(VERBOSE_ENV, "0") == "1"
+    sink = os.dup(2) if verbose else os.open(os.devnull, os.O_WRONLY)
     try:
-        os.dup2(2, 1)
+        os.dup2(sink, 1)
         yield
     finally:
         sys.stdout.flush()
         _LIBC.fflush(None)       # JSBSim's std::cout writes through C stdio: flush it here
         os.dup2(saved, 1)
         os.close(saved)
+        os.close(sink)
 
 
 @dataclass(frozen=True)
@@ -176,9 +191,7 @@ class Jsbsim737:
         self.aircraft = aircraft
         self.aircraft_path = prepare_aircraft_dir(workdir, aircraft, source)
         root = jsbsim.get_default_root_dir()
-        # JSBSim prints its banner and load messages on the C stdout, which would corrupt a
-        # tool's JSON output: send them to stderr while it loads
-        with _stdout_to_stderr():
+        with _jsbsim_chatter():
             self.fdm = jsbsim.FGFDMExec(None)
             self.fdm.set_debug_level(0)
             self.fdm.set_aircraft_path(str(self.aircraft_path))
@@ -243,7 +256,7 @@ class Jsbsim737:
 
     def trim(self) -> None:
         """JSBSim's steady-level trim (simple trim), keeping the failed engines failed."""
-        with _stdout_to_stderr():          # a failed trim explains itself on the C stdout
+        with _jsbsim_chatter():          # a failed trim explains itself on the C stdout
             self.fdm["simulation/do_simple_trim"] = 1
         # JSBSim's trim can clear a stopped engine's fuel cutoff (a probe: failed, stepped,
         # trimmed, the dead engine then burned its idle flow, 359 kg/h): apply it again
