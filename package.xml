@@ -21,12 +21,14 @@
   <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>oei_advisor_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-rich</exec_depend>
+  <exec_depend>python3-pyproj</exec_depend>
   <!-- the launch files in launch/ and `ros2 run` / `ros2 launch` -->
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>

@@ -17,9 +17,12 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TurnSideMargins.msg"
   "msg/TurnAdvisory.msg"
   "msg/ControlSurfaces.msg"
+  "msg/DiversionOption.msg"
+  "msg/Diversion.msg"
   "srv/SetEngineFailure.srv"
   "srv/EvaluateCondition.srv"
   "srv/PlanPatrol.srv"
+  "srv/PlanDiversion.srv"
   DEPENDENCIES std_msgs builtin_interfaces
 )
 

@@ -16,7 +16,8 @@ def _number(x: float, digits: int = 0) -> str:
     """Grouped and rounded; a value no flight has (NaN, infinite, 1e300) as it is."""
     if not (math.isfinite(x) and abs(x) < 1e7):
         return f"{x:.3g}"
-    return f"{round(x, digits):,.0f}"
+    r = round(x, digits)
+    return f"{r if r != 0 else 0.0:,.0f}"          # never "-0"
 
 
 def kt(speed_mps: float) -> str:

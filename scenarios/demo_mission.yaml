@@ -4,7 +4,9 @@
 # the endurance speed (the autothrottle slews at 0.2 m/s²) is over by about 250 s, and on one
 # engine the acceleration to the best-range speed takes some 500 s (a few kN to spare).
 name: demo_mission
-initial: {altitude_ft: 10000, mach: 0.45, heading_deg: 90, gross_mass_kg: 60000, fuel_mass_kg: 10000}
+# off the New South Wales coast, 100 km east of Sydney (the thesis is from UNSW), heading east
+initial: {altitude_ft: 10000, mach: 0.45, heading_deg: 90, gross_mass_kg: 60000, fuel_mass_kg: 10000,
+          latitude_deg: -33.9461, longitude_deg: 152.2601}
 events:
   - {t_s: 60, fail_engine: right}
   - {t_s: 62, set_objective: endurance}

@@ -26,6 +26,8 @@ ROSDEP_KEYS = {
     "rosgraph_msgs": "rosgraph_msgs",
     "builtin_interfaces": "builtin_interfaces",
     "rcl_interfaces": "rcl_interfaces",
+    "sensor_msgs": "sensor_msgs",
+    "pyproj": "python3-pyproj",
     "oei_advisor_msgs": "oei_advisor_msgs",
     "ament_index_python": "ament_index_python",
     "launch": "launch",
@@ -34,7 +36,8 @@ ROSDEP_KEYS = {
 # no rosdep key exists for these (issue 12: the "-pip" keys we had declared were invented):
 # they must be pinned in requirements.lock and named in the README as pip-only
 PIP_ONLY = {"jsbsim": "jsbsim", "mcap": "mcap", "mcap_ros2": "mcap-ros2-support",
-            "zstandard": "zstandard", "rosbags": "rosbags", "foxglove": "foxglove-sdk"}
+            "zstandard": "zstandard", "rosbags": "rosbags", "foxglove": "foxglove-sdk",
+            "airportsdata": "airportsdata"}
 
 
 def _imports(package_dir: Path) -> set[str]:

@@ -24,6 +24,7 @@
   writer      our bag writer against rosbags' MCAP writer
   fuzz        tools/fuzz_advisor.py: 10,000 malformed inputs against a live node
   attack      tools/attack_advisor.py: service storm, raw-bytes flood, lifecycle storm
+  diversion   one live diversion update of 50 alternates
   services    advisor/evaluate and advisor/plan_patrol over DDS: call -> response (median,
               p90; varied conditions, after one warm-up call each)
 
@@ -520,6 +521,38 @@ def bench_attack() -> None:
            attack_max_gap_s=s["max_gap_s"])
 
 
+def bench_diversion() -> None:
+    """One live diversion update of 50 alternates (the 50 airports nearest Sydney that
+    airportsdata lists with an ICAO code), after a first one that solves the conditions."""
+    import math
+
+    import airportsdata
+
+    from oei_advisor.advisor import Advisor
+    from oei_advisor.diversion.alternates import load_alternates
+    from oei_advisor.diversion.geodesy import destination
+    from oei_advisor.diversion.planner import Aircraft, plan_diversion
+    from oei_advisor.perf.model import EngineOut
+
+    here = destination(-33.9461, 151.177, math.pi / 2, 100e3)
+    near = sorted((abs(a["lat"] - here[0]) + abs(a["lon"] - here[1]), code)
+                  for code, a in airportsdata.load("ICAO").items() if len(code) == 4)
+    alts = load_alternates([code for _, code in near[:50]])
+    adv = Advisor()
+    ac = Aircraft(*here, 3048.0, 60_000.0, 9_000.0, EngineOut.RIGHT, 5.0, -8.0)
+    t0 = time.perf_counter()
+    plan_diversion(adv.cache, adv.config, ac, alts, 1_441.0)
+    first = (time.perf_counter() - t0) * 1e3
+    times = []
+    for _ in range(20):
+        t0 = time.perf_counter()
+        plan_diversion(adv.cache, adv.config, ac, alts, 1_441.0)
+        times.append((time.perf_counter() - t0) * 1e3)
+    report("diversion: one update of 50 alternates (median of 20, after the first)",
+           f"{np.median(times):.1f} ms (first {first:.0f} ms)",
+           diversion_50_ms=float(np.median(times)))
+
+
 def bench_services(calls: int = 200) -> None:
     """The two services over DDS, the advisor in its own process: the wall time from
     call_async to the response, varied requests (a warm-up call first: the probe advisor and
@@ -587,6 +620,7 @@ def main() -> int:
                "bridge": bench_bridge, "recorder": bench_recorder, "replay": bench_replay,
                "player": bench_player, "player_timing": bench_player_timing,
                "writer": bench_writer, "fuzz": bench_fuzz, "attack": bench_attack,
+               "diversion": bench_diversion,
                "services": bench_services}
     for name, fn in benches.items():
         if args.only is None or name in args.only:

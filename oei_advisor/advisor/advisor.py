@@ -91,6 +91,11 @@ class Advisor:
         return self._probe
 
     @property
+    def what_if_cache(self) -> AnalysisCache:
+        """The what-if work's cache (its own model's): not the live advice's."""
+        return self._probe_advisor().cache
+
+    @property
     def what_if_model(self) -> PerformanceModel:
         """The model of the what-if work (:meth:`evaluate`, and the node's patrol plans): not
         the live advice's."""

@@ -11,8 +11,15 @@ from typing import TYPE_CHECKING
 from oei_advisor.advisor.advisories import Advisories
 from oei_advisor.advisor.config import DEFAULT_WHAT_IF_MACH, AdvisorConfig
 from oei_advisor.advisor.input_checks import MACH_RANGE, MAX_WIND_MPS
-from oei_advisor.advisor.inputs import AirDataInput, EngineStateInput
+from oei_advisor.advisor.inputs import (
+    SIDE_LEFT,
+    SIDE_RIGHT,
+    AirDataInput,
+    EngineInput,
+    EngineStateInput,
+)
 from oei_advisor.enums import Objective
+from oei_advisor.perf.atmosphere import isa_temperature_k
 from oei_advisor.units import kt
 
 if TYPE_CHECKING:
@@ -59,3 +66,27 @@ def evaluate_on(probe: Advisor, live_config: AdvisorConfig, live_perf_factor: fl
         probe.update_air_data(later)
         result = probe.compute(max(later.stamp_s, now))
     return result
+
+
+SIDE_INDEX = {"left": SIDE_LEFT, "right": SIDE_RIGHT}
+WHAT_IF_RUNNING_N1 = 0.85           # a running engine as the what-if describes it: plausible
+WHAT_IF_RUNNING_FUEL_FLOW_KGPS = 0.5  # N1 and fuel flow, so the running-flag cross-check holds
+WHAT_IF_STOPPED_N1 = 0.10
+
+
+def what_if_inputs(req, stamp_s: float, sides: tuple[str, ...]
+                   ) -> tuple[AirDataInput, EngineStateInput]:
+    """A what-if request (EvaluateCondition's fields: pressure_altitude_m, mach, delta_isa_k,
+    engine_operative, fuel_mass_kg, gross_mass_kg) as the two input samples the core judges
+    (ISA plus the day, level, wings level; the running flags with a plausible N1 and fuel
+    flow each)."""
+    h, dt = float(req.pressure_altitude_m), float(req.delta_isa_k)
+    temperature = isa_temperature_k(h) + dt if math.isfinite(h) else math.nan
+    air = AirDataInput(stamp_s, h, float(req.mach), static_temperature_k=temperature)
+    engines = tuple(
+        EngineInput(i, SIDE_INDEX[sides[i]] if i < len(sides) else i, bool(on),
+                    WHAT_IF_RUNNING_N1 if on else WHAT_IF_STOPPED_N1,
+                    WHAT_IF_RUNNING_FUEL_FLOW_KGPS if on else 0.0, windmilling=not on)
+        for i, on in enumerate(req.engine_operative))
+    eng = EngineStateInput(stamp_s, engines, float(req.fuel_mass_kg), float(req.gross_mass_kg))
+    return air, eng

@@ -6,6 +6,8 @@ the wheels; on a full ROS 2 install the ``ros2`` equivalents work the same).
     oei-ctl service call evaluate --pressure-altitude-m 3048 --gross-mass-kg 60000 \\
         --fuel-mass-kg 9000 --engine-operative true,false --objective range
     oei-ctl service call plan_patrol --gross-mass-kg 60000 ...   (ros2 service call)
+    oei-ctl service call plan_diversion --latitude-deg -33.9 --longitude-deg 152.1 ... \
+        --alternates YSSY,YWLM
     oei-ctl lifecycle get oei_advisor | lifecycle set oei_advisor activate   (ros2 lifecycle)
     oei-ctl param get oei_advisor objective | param set oei_advisor objective range
 
@@ -27,7 +29,8 @@ import yaml
 from oei_advisor.cli.ctl_client import Ctl, CtlError, as_plain
 
 SERVICES = {"evaluate": ("oei_advisor_msgs/srv/EvaluateCondition", "advisor/evaluate"),
-            "plan_patrol": ("oei_advisor_msgs/srv/PlanPatrol", "advisor/plan_patrol")}
+            "plan_patrol": ("oei_advisor_msgs/srv/PlanPatrol", "advisor/plan_patrol"),
+            "plan_diversion": ("oei_advisor_msgs/srv/PlanDiversion", "advisor/plan_diversion")}
 OBJECTIVE_NAMES = {"range": 0, "endurance": 1}
 TRANSITIONS = ("configure", "activate", "deactivate", "cleanup", "shutdown")
 
@@ -55,11 +58,17 @@ def _bools(text: str) -> list[bool]:
         raise argparse.ArgumentTypeError(f"{text!r}: expected a comma list of true/false") from exc
 
 
+def _strings(text: str) -> list[str]:
+    return [w.strip() for w in text.split(",") if w.strip()]
+
+
 def _field_type(field: str, kind: str):
     if field == "objective":
         return _objective
     if kind.startswith("sequence<boolean"):
         return _bools
+    if kind.startswith("sequence<string"):
+        return _strings
     if kind in ("double", "float"):
         return float
     if kind.startswith(("int", "uint", "octet")):

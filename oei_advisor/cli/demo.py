@@ -18,6 +18,7 @@ from pathlib import Path
 import rclpy
 from oei_advisor_msgs.msg import (
     AirData,
+    Diversion,
     EngineState,
     SpeedAdvisory,
     TrimAdvisory,
@@ -66,7 +67,8 @@ class Monitor:
                                 ("engine_state", EngineState, sensor),
                                 ("advisor/speed", SpeedAdvisory, latched),
                                 ("advisor/trim", TrimAdvisory, latched),
-                                ("advisor/turn", TurnAdvisory, latched)):
+                                ("advisor/turn", TurnAdvisory, latched),
+                                ("advisor/diversion", Diversion, latched)):
             self.node.create_subscription(cls, topic, lambda m, t=topic: self.latest.__setitem__(
                 t, m), qos)
 
@@ -144,6 +146,7 @@ def panel(latest: dict, sim_t0: list[float], duration_s: float, rtf: tuple[float
                   f"{math.degrees(p.aileron_rad):+.2f}° / {math.degrees(p.bank_rad):+.2f}°")
     if turn is not None:
         t.add_row("turn side", SIDES.get(turn.preferred_side, "?"), "why", turn.reason[:60])
+    _diversion_row(t, latest.get("advisor/diversion"))
     bar = ProgressBar(total=duration_s, completed=min(elapsed, duration_s), width=60)
     achieved, asked = rtf
     pace = f" — {achieved:.1f}x of {asked:g}x" if math.isfinite(achieved) else ""
@@ -151,6 +154,14 @@ def panel(latest: dict, sim_t0: list[float], duration_s: float, rtf: tuple[float
     return Panel(Group(t, bar), title=f"OEI advisor demo — {elapsed:5.0f} / {duration_s:.0f} s "
                                       f"sim{pace}{' (falling behind)' if behind else ''}",
                  border_style="red" if behind else "blue")
+
+
+def _diversion_row(t, div) -> None:
+    """The ranked alternates, or why there is no plan."""
+    if div is not None:
+        t.add_row("diversion", "  ".join(
+            f"{o.icao} {o.time_s / 60:.0f} min {VERDICTS.get(o.verdict, '?')}"
+            for o in div.options[:4]) or (div.status.reason or "—")[:90], "", "")
 
 
 KEEP_UP_FRACTION = 0.9      # below 90 % of the asked rate the demo says it fell behind
@@ -167,6 +178,9 @@ def pace_line(achieved: float, asked: float, lost: int) -> str:
 
 
 FOXGLOVE_PORT = 8765
+# the demo's alternates off the New South Wales coast: Sydney, Nowra, Newcastle, Canberra
+DEMO_ALTERNATES = "alternates:=[YSSY, YSNW, YWLM, YSCB]"
+VERDICTS = {0: "REACHABLE", 1: "MARGINAL", 2: "NOT REACHABLE"}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -203,8 +217,9 @@ def _fly(args: argparse.Namespace, scenario, bag: Path, out: Path, console
     sim_t0: list[float] = []
     try:
         if args.no_panel or not console.is_terminal:
-            codes = run_mission(args.scenario, bag, args.rtf, log_dir=out / "logs",
-                                while_running=lambda: monitor.spin(0.1), extra=extra)
+            codes = run_mission(args.scenario, bag, args.rtf, [DEMO_ALTERNATES],
+                                log_dir=out / "logs", while_running=lambda: monitor.spin(0.1),
+                                extra=extra)
         else:
             with Live(panel({}, sim_t0, scenario.end_s), console=console,
                       refresh_per_second=4) as live:
@@ -212,8 +227,8 @@ def _fly(args: argparse.Namespace, scenario, bag: Path, out: Path, console
                     monitor.spin(0.15)
                     live.update(panel(monitor.latest, sim_t0, scenario.end_s,
                                       (monitor.achieved_rtf(), args.rtf)))
-                codes = run_mission(args.scenario, bag, args.rtf, log_dir=out / "logs",
-                                    while_running=tick, extra=extra)
+                codes = run_mission(args.scenario, bag, args.rtf, [DEMO_ALTERNATES],
+                                    log_dir=out / "logs", while_running=tick, extra=extra)
     finally:
         achieved = monitor.achieved_rtf()
         monitor.close()

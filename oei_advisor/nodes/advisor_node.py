@@ -22,7 +22,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3Stamped
 from lifecycle_msgs.srv import ChangeState
 from oei_advisor_msgs.msg import AirData, EngineState, SpeedAdvisory, TrimAdvisory, TurnAdvisory
-from oei_advisor_msgs.srv import EvaluateCondition, PlanPatrol
+from oei_advisor_msgs.srv import EvaluateCondition, PlanDiversion, PlanPatrol
 from rcl_interfaces.msg import (
     ParameterDescriptor,
     SetParametersResult,
@@ -42,21 +42,21 @@ from rclpy.qos import (
 
 from oei_advisor.advisor.advisor import Advisor
 from oei_advisor.advisor.config import AdvisorConfig
-from oei_advisor.advisor.input_checks import engines_listed
-from oei_advisor.advisor.patrol import PatrolPlan, plan_patrol
 from oei_advisor.aircraft.loader import AircraftDataError, load_aircraft
-from oei_advisor.enums import Objective
 from oei_advisor.nodes.advisor_parameters import PARAMETERS, config_from
 from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
+from oei_advisor.nodes.diversion_edge import DiversionEdge, configured_alternates
+from oei_advisor.nodes.what_if_services import (
+    answer_evaluate,
+    answer_plan_diversion,
+    answer_plan_patrol,
+)
 from oei_advisor.ros.conversions import (
     advisory_speed_msg,
     advisory_trim_turn_msgs,
     diagnostics_to_msg,
-    fill_patrol_response,
     invalid_msgs,
-    patrol_request,
     s_to_stamp,
-    what_if_inputs,
     wind_from_msg,
 )
 from oei_advisor.ros.input_cdr import CdrError, air_data_reader, engine_state_reader
@@ -125,6 +125,7 @@ class AdvisorRuntime:
                                 qos_profile=SERVICE_QOS, callback_group=group),
             self.create_service(PlanPatrol, "advisor/plan_patrol", self._on_plan_patrol,
                                 qos_profile=SERVICE_QOS, callback_group=group)]
+        self._bring_up_diversion(publisher, group)
         self.timer = self.create_timer(1.0 / self.get_parameter("advisory_rate_hz").value,
                                        self._on_timer)
         # the watchdog runs on the steady clock: it fires even when sim time stands still
@@ -142,6 +143,21 @@ class AdvisorRuntime:
         self.get_logger().info(
             f"OEI advisor up: {self.advisor.aircraft.name}, model '{variant}', objective "
             f"{self.get_parameter('objective').value}")
+
+    def _bring_up_diversion(self, publisher: Any, group: Any) -> None:
+        """The position input, the alternates, advisor/diversion and advisor/plan_diversion."""
+        self.diversion = DiversionEdge(
+            configured_alternates(list(self.get_parameter("alternates").value or []),
+                                  self.get_parameter("alternates_file").value),
+            self.create_subscription, publisher, ADVISORY_QOS, INPUT_QOS, self._now_s,
+            lambda: (self.advisor.config.staleness_timeout_s,
+                     self.advisor.config.future_stamp_tolerance_s), self.frame_id)
+        self._subscriptions_held.append(self.diversion.subscription)
+        if self.diversion.publisher is not None:
+            self._publishers_held.append(self.diversion.publisher)
+        self._services_held.append(self.create_service(
+            PlanDiversion, "advisor/plan_diversion", self._on_plan_diversion,
+            qos_profile=SERVICE_QOS, callback_group=group))
 
     def what_if_groups(self) -> list:
         """The callback groups an executor may run beside the live path (the services'): one
@@ -257,7 +273,7 @@ class AdvisorRuntime:
             return
         changed = self.advisor.update_engine_state(state, received_s=received_s)
         if changed or self.publish_on_input:   # engine configuration changed: at once
-            self.publish_advisories()
+            self.publish_advisories(engine_changed=changed)
             self._last_input_publish_steady_s = self._steady_s()
 
     def _on_timer(self) -> None:
@@ -280,53 +296,23 @@ class AdvisorRuntime:
     # -- services --------------------------------------------------------------------------
     def _on_evaluate(self, req: EvaluateCondition.Request, resp: EvaluateCondition.Response
                      ) -> EvaluateCondition.Response:
-        """What if (advisor/evaluate): the live advisories and perf factor are not touched."""
-        now_s = self._now_s()
-        # the what-if thread may run while a lifecycle cleanup tears the core down: one read
-        advisor = getattr(self, "advisor", None)
-        if not self.active or advisor is None:
-            reason = "the advisor is inactive (lifecycle): what-if not evaluated"
-            resp.speed, resp.trim, resp.turn, _ = invalid_msgs(reason, now_s, self.frame_id)
-            return resp
-        engines = advisor.aircraft.propulsion.engine_count
-        if len(req.engine_operative) != engines:
-            # bounded by the aircraft before any work: a 10^6-element request held the node
-            # (and the live advice) for seconds while it built and judged a million engines
-            reason = (f"what-if not evaluated: engine_operative lists "
-                      f"{engines_listed(len(req.engine_operative))}, the aircraft has "
-                      f"{engines}")
-            resp.speed, resp.trim, resp.turn, _ = invalid_msgs(reason, now_s, self.frame_id)
-            return resp
-        if req.objective not in (o.value for o in Objective):
-            # said for people: "7 is not a valid Objective" is Python's, not an answer
-            reason = (f"what-if not evaluated: objective {req.objective}: expected 0 (range) "
-                      f"or 1 (endurance)")
-            resp.speed, resp.trim, resp.turn, _ = invalid_msgs(reason, now_s, self.frame_id)
-            return resp
-        try:
-            objective = Objective(int(req.objective))
-            air, eng = what_if_inputs(req, now_s, advisor.aircraft.propulsion.engine_sides)
-            result = advisor.evaluate(air, eng, objective, float(req.headwind_mps))
-            resp.speed = advisory_speed_msg(result, self.frame_id)
-            resp.trim, resp.turn = advisory_trim_turn_msgs(result, self.frame_id)
-        except Exception as exc:      # a bad request is answered, never a crash
-            reason = f"what-if not evaluated: {type(exc).__name__}: {exc}"
-            resp.speed, resp.trim, resp.turn, _ = invalid_msgs(reason, now_s, self.frame_id)
-        return resp
+        """What if (advisor/evaluate): the live advisories and perf factor are not touched.
+        The what-if thread may run while a lifecycle cleanup tears the core down: one read."""
+        return answer_evaluate(getattr(self, "advisor", None) if self.active else None,
+                               self._now_s(), self.frame_id, req, resp)
 
     def _on_plan_patrol(self, req: PlanPatrol.Request, resp: PlanPatrol.Response
                         ) -> PlanPatrol.Response:
-        advisor = getattr(self, "advisor", None)
-        if not self.active or advisor is None:
-            return fill_patrol_response(PatrolPlan(
-                False, "the advisor is inactive (lifecycle): patrol not planned"), resp)
-        try:
-            plan = plan_patrol(advisor.what_if_model, patrol_request(req))
-        except Exception as exc:
-            plan = PatrolPlan(False, f"patrol not planned: {type(exc).__name__}: {exc}")
-        return fill_patrol_response(plan, resp)
+        return answer_plan_patrol(getattr(self, "advisor", None) if self.active else None,
+                                  req, resp)
 
-    def publish_advisories(self, watchdog_reason: str = "") -> None:
+    def _on_plan_diversion(self, req: PlanDiversion.Request, resp: PlanDiversion.Response
+                           ) -> PlanDiversion.Response:
+        return answer_plan_diversion(getattr(self, "advisor", None) if self.active else None,
+                                     self.diversion.alternates, self._now_s(), req, resp)
+
+    def publish_advisories(self, watchdog_reason: str = "", engine_changed: bool = False
+                           ) -> None:
         """Compute and publish. The speed advisory goes first (what the latency is measured
         on), then trim and turn; /diagnostics when its content changes, else once a second
         (diagnostic_updater's rate: its building and sending cost as much as the advisory)."""
@@ -351,6 +337,7 @@ class AdvisorRuntime:
         self.pub_trim.publish(trim)
         self.pub_turn.publish(turn)
         steady = self._steady_s()
+        self.diversion.publish(self.advisor, result, steady, engine_changed)
         self._last_publish_steady_s = steady
         if result.diagnostics != self._last_diagnostics or \
                 steady - self._last_diag_steady_s >= DIAGNOSTICS_PERIOD_S:
@@ -451,6 +438,7 @@ class LifecycleAdvisorNode(LifecycleNode, AdvisorRuntime):
             self.pub_trim.publish(trim)
             self.pub_turn.publish(turn)
             self.pub_diag.publish(self._named(diag))
+            self.diversion.publish_invalid(self._now_s(), reason)
         self.active = False
         return super().on_deactivate(state)
 

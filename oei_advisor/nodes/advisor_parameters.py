@@ -61,6 +61,11 @@ PARAMETERS: dict[str, tuple[Any, str, dict]] = {
                          "latency; the timer is then a heartbeat, skipped while input "
                          "advisories flow)", {}),
     "frame_id": ("base_link", "frame_id of the advisories' headers", {"read_only": True}),
+    "alternates": ([], "ICAO codes of the diversion alternates, e.g. [YSSY, YWLM] (airportsdata); "
+                   "with none (and no alternates_file) there is no advisor/diversion topic",
+                   {"read_only": True, "dynamic_typing": True}),
+    "alternates_file": ("", "YAML of alternates with their minimum fuel at arrival "
+                        "(config/alternates.yaml); empty: none", {"read_only": True}),
 }
 
 

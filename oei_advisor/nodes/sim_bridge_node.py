@@ -38,11 +38,13 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import NavSatFix
 from std_msgs.msg import Header
 
 from oei_advisor.aircraft.loader import load_aircraft
 from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
 from oei_advisor.ros.conversions import air_data_to_msg, engine_state_to_msg, s_to_stamp
+from oei_advisor.ros.diversion_messages import position_to_msg
 from oei_advisor.sim.events import apply_event
 from oei_advisor.sim.faults import FaultInjector
 from oei_advisor.sim.flight import SimulatedFlight
@@ -55,7 +57,7 @@ from oei_advisor.sim.jsbsim_model import (
     jsbsim_verbose,
 )
 from oei_advisor.sim.scenario import Event, ScenarioClock, ScenarioError, load_scenario
-from oei_advisor.sim.sensors import air_data_sample, engine_state_sample
+from oei_advisor.sim.sensors import air_data_sample, engine_state_sample, position_sample
 
 SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
@@ -135,6 +137,7 @@ class SimBridgeNode(Node):
         self.pub_air = self.create_publisher(AirData, "air_data", SENSOR_QOS)
         self.pub_eng = self.create_publisher(EngineState, "engine_state", SENSOR_QOS)
         self.pub_ctl = self.create_publisher(ControlSurfaces, "sim/control_surfaces", SENSOR_QOS)
+        self.pub_pos = self.create_publisher(NavSatFix, "position", SENSOR_QOS)
         self.pub_clock = self.create_publisher(Clock, "/clock", 10)
         # the scenario's clock: its t = 0 as a stamp (latched), so a bag times its events on
         # the scenario's clock rather than from whichever sample the recorder caught first
@@ -219,6 +222,9 @@ class SimBridgeNode(Node):
             self.pub_air.publish(air_data_to_msg(air, self.frame_id))
         if eng is not None:
             self.pub_eng.publish(engine_state_to_msg(eng, self.frame_id))
+        fix = position_sample(s, now)
+        if fix is not None:
+            self.pub_pos.publish(position_to_msg(fix))
         cmd = self.flight.last_commands
         ctl = ControlSurfaces(rudder_rad=s.rudder_rad, aileron_rad=s.aileron_rad,
                               elevator_rad=s.elevator_rad,

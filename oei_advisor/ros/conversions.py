@@ -29,15 +29,12 @@ from oei_advisor.advisor.advisories import (
     TurnAdvice,
 )
 from oei_advisor.advisor.inputs import (
-    SIDE_LEFT,
-    SIDE_RIGHT,
     AirDataInput,
     EngineInput,
     EngineStateInput,
     WindInput,
 )
 from oei_advisor.advisor.patrol import PatrolPlan, PatrolRequest
-from oei_advisor.perf.atmosphere import isa_temperature_k
 from oei_advisor.perf.cruise import Optimum
 from oei_advisor.perf.point import TrimState
 from oei_advisor.perf.turning import SideMargins
@@ -266,28 +263,6 @@ def invalid_msgs(reason: str, now_s: float, frame_id: str = "base_link"
 
 
 # -- services (issue 14) ----------------------------------------------------------------------
-SIDE_INDEX = {"left": SIDE_LEFT, "right": SIDE_RIGHT}
-WHAT_IF_RUNNING_N1 = 0.85           # a running engine as the what-if describes it: plausible
-WHAT_IF_RUNNING_FUEL_FLOW_KGPS = 0.5  # N1 and fuel flow, so the running-flag cross-check holds
-WHAT_IF_STOPPED_N1 = 0.10
-
-
-def what_if_inputs(req: Any, stamp_s: float, sides: tuple[str, ...]
-                   ) -> tuple[AirDataInput, EngineStateInput]:
-    """EvaluateCondition's request as the two input samples the core judges (ISA, level,
-    wings level; the running flags with a plausible N1 and fuel flow each)."""
-    h, dt = float(req.pressure_altitude_m), float(req.delta_isa_k)
-    temperature = isa_temperature_k(h) + dt if math.isfinite(h) else NAN
-    air = AirDataInput(stamp_s, h, float(req.mach), static_temperature_k=temperature)
-    engines = tuple(
-        EngineInput(i, SIDE_INDEX[sides[i]] if i < len(sides) else i, bool(on),
-                    WHAT_IF_RUNNING_N1 if on else WHAT_IF_STOPPED_N1,
-                    WHAT_IF_RUNNING_FUEL_FLOW_KGPS if on else 0.0, windmilling=not on)
-        for i, on in enumerate(req.engine_operative))
-    eng = EngineStateInput(stamp_s, engines, float(req.fuel_mass_kg), float(req.gross_mass_kg))
-    return air, eng
-
-
 def patrol_request(req: Any) -> PatrolRequest:
     return PatrolRequest(
         float(req.gross_mass_kg), float(req.fuel_mass_kg), float(req.reserve_fuel_kg),

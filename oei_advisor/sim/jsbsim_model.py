@@ -143,6 +143,8 @@ class InitialConditions:
     gross_mass_kg: float = 60_000.0
     fuel_mass_kg: float = 10_000.0
     isa_deviation_k: float = 0.0        # the day: JSBSim's standard atmosphere's delta-T
+    latitude_rad: float = float("nan")  # WGS-84 geodetic; NaN: JSBSim's own start (0, 0)
+    longitude_rad: float = float("nan")
 
 
 @dataclass(frozen=True)
@@ -181,6 +183,8 @@ class SimState:
     rudder_rad: float
     aileron_rad: float
     elevator_rad: float
+    latitude_deg: float = float("nan")      # WGS-84 geodetic (JSBSim's own position)
+    longitude_deg: float = float("nan")
 
 
 class Jsbsim737:
@@ -240,6 +244,9 @@ class Jsbsim737:
         else:
             f["ic/mach"] = ic.mach
         f["ic/psi-true-deg"] = math.degrees(ic.heading_rad)
+        if math.isfinite(ic.latitude_rad) and math.isfinite(ic.longitude_rad):
+            f["ic/lat-geod-deg"] = math.degrees(ic.latitude_rad)
+            f["ic/long-gc-deg"] = math.degrees(ic.longitude_rad)
         f["ic/gamma-deg"] = 0.0
         f["ic/phi-deg"] = 0.0
         f["ic/beta-deg"] = 0.0
@@ -344,4 +351,6 @@ class Jsbsim737:
             rudder_rad=f["fcs/rudder-pos-rad"],
             aileron_rad=0.5 * (f["fcs/left-aileron-pos-rad"] - f["fcs/right-aileron-pos-rad"]),
             elevator_rad=f["fcs/elevator-pos-rad"],
+            latitude_deg=f["position/lat-geod-deg"],
+            longitude_deg=f["position/long-gc-deg"],
         )

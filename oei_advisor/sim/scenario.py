@@ -68,7 +68,9 @@ class Scenario:
 INITIAL_RANGES = {"altitude_m": (0.0, 12_000.0), "mach": (0.15, 0.85),
                   "cas_mps": (50.0, 200.0), "heading_rad": (0.0, 2 * math.pi),
                   "gross_mass_kg": (40_000.0, 70_000.0), "fuel_mass_kg": (0.0, 16_000.0),
-                  "isa_deviation_k": (-40.0, 40.0)}
+                  "isa_deviation_k": (-40.0, 40.0),
+                  "latitude_rad": (-math.pi / 2, math.pi / 2),
+                  "longitude_rad": (-math.pi, math.pi)}
 MAX_SCENARIO_S = 86_400.0            # a day of sim time: a longer timeline is a typo
 MAX_FAULT_S = 3_600.0
 TAS_RANGE_MPS = (50.0, 300.0)

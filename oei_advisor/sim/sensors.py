@@ -3,6 +3,8 @@ plain input samples (the same dataclasses a real ADC / FADEC adapter would fill)
 
 from __future__ import annotations
 
+import math
+
 from oei_advisor.advisor.inputs import (
     SIDE_LEFT,
     SIDE_RIGHT,
@@ -10,6 +12,7 @@ from oei_advisor.advisor.inputs import (
     EngineInput,
     EngineStateInput,
 )
+from oei_advisor.diversion.position import PositionInput
 from oei_advisor.sim.jsbsim_model import SimState
 
 SIDE_CODES = {"left": SIDE_LEFT, "right": SIDE_RIGHT}
@@ -31,3 +34,10 @@ def engine_state_sample(s: SimState, stamp_s: float, sides: tuple[str, ...]) -> 
                                 e.fuel_flow_kgps, e.thrust_n, windmilling=not e.running)
                     for i, e in enumerate(s.engines))
     return EngineStateInput(stamp_s, engines, s.fuel_mass_kg, s.gross_mass_kg)
+
+
+def position_sample(s: SimState, stamp_s: float) -> PositionInput | None:
+    """The sim's own geodetic position as a GNSS fix (None before JSBSim has one)."""
+    if not (math.isfinite(s.latitude_deg) and math.isfinite(s.longitude_deg)):
+        return None
+    return PositionInput(stamp_s, s.latitude_deg, s.longitude_deg, s.pressure_altitude_m, 0)
