@@ -226,3 +226,36 @@ def test_an_alternates_own_minimum_fuel_counts_when_larger(advisor) -> None:
                       replace(cb, min_fuel_at_arrival_kg=9_000.0), RESERVE_KG)
     assert plain.verdict == REACHABLE
     assert strict.verdict == NOT_REACHABLE and "YSCB's minimum" in strict.reason
+
+
+def test_the_map_is_geojson(advisor) -> None:
+    """RFC 7946's structure: a FeatureCollection of Features, positions [longitude, latitude]
+    within range, the aircraft and every alternate a Point, the track a LineString from the
+    aircraft to the best alternate, the range ring a closed Polygon at the range."""
+    import json
+
+    from oei_advisor.diversion.geojson import diversion_geojson
+
+    alts = load_alternates(["YSSY", "YWLM", "YSCB", "YBBN"])
+    ac = _sydney_east(9_000.0)
+    options = plan_diversion(advisor.cache, advisor.config, ac, alts, RESERVE_KG)
+    fc = json.loads(json.dumps(diversion_geojson(ac.latitude_deg, ac.longitude_deg, options,
+                                                 800e3)))
+    assert fc["type"] == "FeatureCollection"
+    kinds = [f["geometry"]["type"] for f in fc["features"]]
+    assert kinds == ["Point"] * 5 + ["LineString", "Polygon"]
+    for f in fc["features"]:
+        assert f["type"] == "Feature" and isinstance(f["properties"], dict)
+        coords = f["geometry"]["coordinates"]
+        flat = [coords] if f["geometry"]["type"] == "Point" else \
+            coords if f["geometry"]["type"] == "LineString" else coords[0]
+        assert all(-180 <= lon <= 180 and -90 <= lat <= 90 for lon, lat in flat)
+    assert fc["features"][0]["geometry"]["coordinates"] == [ac.longitude_deg, ac.latitude_deg]
+    track = fc["features"][5]["geometry"]["coordinates"]
+    assert track[0] == [ac.longitude_deg, ac.latitude_deg]
+    assert track[-1] == [options[0].longitude_deg, options[0].latitude_deg]
+    ring = fc["features"][6]["geometry"]["coordinates"][0]
+    assert ring[0] == ring[-1] and len(ring) >= 4
+    for lon, lat in ring[:-1]:
+        d, _ = vincenty_inverse(ac.latitude_deg, ac.longitude_deg, lat, lon)
+        assert d == pytest.approx(800e3, abs=1.0)

@@ -66,3 +66,16 @@ def test_layout_paths_exist_and_cover_the_issue():
             walk(node["second"])
     walk(doc["layout"])
     assert placed == set(doc["configById"])
+
+
+def test_the_map_shows_the_diversion_and_the_position():
+    """The Map panel (Foxglove's, GeoJSON and NavSatFix layers): the aircraft's position,
+    which oei-foxglove serves as a ros2msg channel, and the diversion's GeoJSON channel."""
+    from oei_advisor.nodes.foxglove_node import MAP_TOPIC
+
+    doc = json.loads(LAYOUT.read_text())
+    maps = [c for k, c in doc["configById"].items() if k.startswith("map!")]
+    assert len(maps) == 1
+    served = {"/" + t.lstrip("/") for t, _, _ in TOPICS} | {"/" + MAP_TOPIC}
+    assert set(maps[0]["topics"]) == {"/position", "/" + MAP_TOPIC} <= served
+    assert maps[0]["followTopic"] == "/position"

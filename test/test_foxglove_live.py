@@ -28,7 +28,7 @@ from ros_harness import LATCHED, SENSOR, Harness, start_process, stop_process
 from websockets.exceptions import InvalidHandshake
 from websockets.sync.client import connect
 
-from oei_advisor.nodes.foxglove_node import TOPICS
+from oei_advisor.nodes.foxglove_node import MAP_TOPIC, TOPICS
 from oei_advisor.ros.conversions import air_data_to_msg, engine_state_to_msg
 
 pytestmark = pytest.mark.dds
@@ -101,7 +101,8 @@ def test_a_websocket_client_decodes_a_live_advisory():
                 if isinstance(op, dict) and op.get("op") == "advertise":
                     channels.update({c["topic"]: c for c in op["channels"]})
                     first_advertised = set(channels)
-            assert first_advertised == {"/" + t.lstrip("/") for t, _, _ in TOPICS}
+            assert first_advertised == {"/" + t.lstrip("/") for t, _, _ in TOPICS} | \
+                {"/" + MAP_TOPIC}
             speed = channels["/advisor/speed"]
             assert speed["encoding"] == "cdr" and speed["schemaEncoding"] == "ros2msg"
             assert speed["schemaName"] == "oei_advisor_msgs/msg/SpeedAdvisory"
@@ -172,3 +173,68 @@ def test_a_websocket_client_decodes_a_live_advisory():
                 out = proc.stdout.read() if proc.stdout else ""
                 print(f"--- {name} (exit {code}):\n{out[-4000:]}")
         assert codes == [0] * len(codes)
+
+
+def _geojson_payload(data: bytes, encoding: str) -> dict:
+    """foxglove.GeoJSON's one field (geojson, a string) out of a message frame's payload:
+    JSON as it is, or protobuf (field 1, wire type 2: 0x0a, a varint length, the bytes)."""
+    if encoding == "json":
+        return json.loads(json.loads(data)["geojson"])
+    assert encoding == "protobuf" and data[0] == 0x0A, (encoding, data[:8])
+    length, shift, i = 0, 0, 1
+    while True:
+        byte = data[i]
+        length |= (byte & 0x7F) << shift
+        i += 1
+        if not byte & 0x80:
+            break
+        shift += 7
+    return json.loads(data[i:i + length].decode())
+
+
+def test_the_diversion_reaches_foxgloves_map_as_geojson():
+    """A Diversion published over DDS comes out of oei-foxglove on the map channel as a
+    foxglove.GeoJSON message whose GeoJSON is the plan: the aircraft and the alternates."""
+    from oei_advisor_msgs.msg import Diversion, DiversionOption
+
+    port = _free_port()
+    fox = start_process("oei-foxglove", "-p", f"port:={port}")
+    h = None
+    ops: list[str] = []
+    try:
+        with _connect_as_soon_as_listening(port, STAGE_TIMEOUT_S) as ws:
+            channels: dict[str, dict] = {}
+            deadline = time.monotonic() + STAGE_TIMEOUT_S
+            while "/" + MAP_TOPIC not in channels and time.monotonic() < deadline:
+                op = _receive(ws, 1.0, ops)
+                if isinstance(op, dict) and op.get("op") == "advertise":
+                    channels.update({c["topic"]: c for c in op["channels"]})
+            chan = channels["/" + MAP_TOPIC]
+            assert chan["schemaName"] == "foxglove.GeoJSON", chan
+            ws.send(json.dumps({"op": "subscribe",
+                                "subscriptions": [{"id": 3, "channelId": chan["id"]}]}))
+            h = Harness("foxglove_map_test")
+            pub = h.node.create_publisher(Diversion, "advisor/diversion", LATCHED)
+            msg = Diversion(latitude_deg=-33.95, longitude_deg=152.26, fuel_mass_kg=9000.0,
+                            still_air_range_m=800e3, options=[DiversionOption(
+                                icao="YSSY", latitude_deg=-33.9461, longitude_deg=151.177,
+                                time_s=646.0, verdict=DiversionOption.REACHABLE,
+                                reason="YSSY 54 nm")])
+            fc = None
+            deadline = time.monotonic() + STAGE_TIMEOUT_S
+            while fc is None and time.monotonic() < deadline:
+                pub.publish(msg)
+                h.spin_for(0.1)
+                frame = _receive(ws, 0.3, ops)
+                if isinstance(frame, bytes) and frame[0] == 0x01:
+                    sub_id, _t = struct.unpack_from("<IQ", frame, 1)
+                    assert sub_id == 3
+                    fc = _geojson_payload(frame[13:], chan["encoding"])
+            assert fc is not None, ops[-5:]
+            assert fc["type"] == "FeatureCollection"
+            names = [f["properties"].get("name") for f in fc["features"]]
+            assert names[:2] == ["aircraft", "YSSY"] and "track to YSSY" in names
+    finally:
+        if h is not None:
+            h.close()
+        assert stop_process(fox) == 0

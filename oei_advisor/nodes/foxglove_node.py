@@ -13,16 +13,21 @@ Layout -> Import from file -> config/foxglove_layout.json.
 
 from __future__ import annotations
 
+import json
+import math
 import sys
 from typing import Any
 
 import foxglove
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
+from foxglove.channels import GeoJsonChannel
+from foxglove.messages import GeoJson
 from geometry_msgs.msg import Vector3Stamped
 from oei_advisor_msgs.msg import (
     AirData,
     ControlSurfaces,
+    Diversion,
     EngineState,
     SpeedAdvisory,
     TrimAdvisory,
@@ -30,8 +35,10 @@ from oei_advisor_msgs.msg import (
 )
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rclpy.node import Node
+from sensor_msgs.msg import NavSatFix
 
 from oei_advisor.bag.msgdefs import full_definition
+from oei_advisor.diversion.geojson import diversion_geojson
 from oei_advisor.nodes.advisor_node import ADVISORY_QOS as LATCHED_QOS
 from oei_advisor.nodes.advisor_node import INPUT_QOS
 from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
@@ -41,7 +48,9 @@ TOPICS: tuple[tuple[str, type, bool], ...] = (
     ("air_data", AirData, False), ("engine_state", EngineState, False),
     ("wind", Vector3Stamped, False), ("sim/control_surfaces", ControlSurfaces, False),
     ("advisor/speed", SpeedAdvisory, True), ("advisor/trim", TrimAdvisory, True),
-    ("advisor/turn", TurnAdvisory, True), ("/diagnostics", DiagnosticArray, False))
+    ("advisor/turn", TurnAdvisory, True), ("/diagnostics", DiagnosticArray, False),
+    ("position", NavSatFix, False), ("advisor/diversion", Diversion, True))
+MAP_TOPIC = "advisor/diversion_map"     # foxglove.GeoJSON of the diversion, for the Map panel
 # the advisor's own profiles: best effort matches any input publisher, latched advisories
 
 PARAMETERS: dict[str, tuple[Any, str, dict]] = {
@@ -75,7 +84,9 @@ class FoxgloveNode(Node):
                                      data=full_definition(type_name(cls)).encode())
             self.channels[resolved] = foxglove.Channel(resolved, schema=schema,
                                                        message_encoding="cdr")
+        self.map_channel = GeoJsonChannel(self.resolve_topic_name(MAP_TOPIC))
         self.server = foxglove.start_server(name="oei_advisor", host=host, port=port)
+        self.create_subscription(Diversion, "advisor/diversion", self._on_diversion, LATCHED_QOS)
         for topic, cls, latched in TOPICS:
             self.create_subscription(cls, topic,
                                      self._forward(self.channels[self.resolve_topic_name(topic)]),
@@ -93,6 +104,15 @@ class FoxgloveNode(Node):
                 clients = "a client" if channel.has_sinks() else "no client yet"
                 self.get_logger().info(f"first message on {channel.topic()} ({clients})")
         return forward
+
+    def _on_diversion(self, msg: Diversion) -> None:
+        """The plan as GeoJSON (oei_advisor.diversion.geojson), beside its raw message."""
+        if msg.status.validity == msg.status.INVALID or not math.isfinite(msg.latitude_deg):
+            return
+        fc = diversion_geojson(msg.latitude_deg, msg.longitude_deg, list(msg.options),
+                               msg.still_air_range_m)
+        self.map_channel.log(GeoJson(geojson=json.dumps(fc)),
+                             log_time=self.get_clock().now().nanoseconds)
 
     def destroy_node(self) -> None:
         self.server.stop()
