@@ -161,3 +161,33 @@ def test_the_sim_bridge_publishes_its_position(tmp_path) -> None:
     finally:
         h.close()
         stop_process(proc)
+
+
+def test_a_mission_records_the_diversion_and_the_report_maps_it(tmp_path) -> None:
+    """Flown by the three processes: the bag holds /position and the advisor's diversion
+    (VALID, YSSY first from 100 km east of it), and oei-report draws the map."""
+    from rosbags.highlevel import AnyReader
+
+    scenario = tmp_path / "div.yaml"
+    scenario.write_text("name: div\ninitial: {altitude_ft: 10000, mach: 0.45, heading_deg: 90, "
+                        "gross_mass_kg: 60000, fuel_mass_kg: 9000, latitude_deg: -33.9461, "
+                        "longitude_deg: 152.2601}\nevents:\n  - {t_s: 5, fail_engine: right}\n"
+                        "  - {t_s: 30, end: true}\n")
+    bag = tmp_path / "bag"
+    p = subprocess.run([str(VENV_BIN / "oei-mission"), str(scenario), "-o", str(bag), "--rtf",
+                        "10", "--param", "alternates:=[YSSY, YSNW, YWLM, YSCB]"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    with AnyReader([bag]) as reader:
+        conns = [c for c in reader.connections if c.topic == "/advisor/diversion"]
+        plans = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(conns)]
+        fixes = [c for c in reader.connections if c.topic == "/position"]
+    assert fixes and plans
+    valid = [d for d in plans if d.status.validity != AdvisoryStatus.INVALID]
+    assert valid and valid[-1].options[0].icao == "YSSY"
+    assert len(plans) >= 20                  # about 1 Hz of the 30 s of sim time
+    rep = subprocess.run([str(VENV_BIN / "oei-report"), str(bag), "-o", str(tmp_path / "r")],
+                         capture_output=True, text=True, timeout=300)
+    assert rep.returncode == 0, rep.stdout + rep.stderr
+    assert (tmp_path / "r" / "diversion.png").stat().st_size > 10_000
+    assert "![diversion](diversion.png)" in (tmp_path / "r" / "report.md").read_text()

@@ -337,7 +337,7 @@ class AdvisorRuntime:
         self.pub_trim.publish(trim)
         self.pub_turn.publish(turn)
         steady = self._steady_s()
-        self.diversion.publish(self.advisor, result, steady, engine_changed)
+        self.diversion.publish(self.advisor, result, engine_changed)
         self._last_publish_steady_s = steady
         if result.diagnostics != self._last_diagnostics or \
                 steady - self._last_diag_steady_s >= DIAGNOSTICS_PERIOD_S:

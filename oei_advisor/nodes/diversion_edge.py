@@ -19,6 +19,7 @@ from oei_advisor.enums import Validity
 from oei_advisor.ros.diversion_messages import diversion_msg, position_from_msg
 
 DIVERSION_PERIOD_S = 1.0
+PERIOD_SLACK = 0.9          # a timer tick a hair early still counts as the next second
 
 
 def configured_alternates(codes: list[str], file: str) -> list[Alternate]:
@@ -43,7 +44,7 @@ class DiversionEdge:
         self.subscription = subscribe(NavSatFix, "position", self._on_position, input_qos)
         self.publisher = publisher(Diversion, "advisor/diversion", latched_qos) \
             if alternates else None
-        self._last_steady_s = -1e9
+        self._last_s = -1e9
 
     def _on_position(self, msg: NavSatFix) -> None:
         self.positions.accept(position_from_msg(msg), self._now_s(), *self._timing())
@@ -55,12 +56,16 @@ class DiversionEdge:
             out.append(("publisher", self.publisher))
         return out
 
-    def publish(self, advisor: Any, advisories: Any, steady_s: float, at_once: bool) -> None:
-        """The plan from the advisories' inputs, when a second has passed or ``at_once``."""
-        if self.publisher is None or not (at_once or
-                                          steady_s - self._last_steady_s >= DIVERSION_PERIOD_S):
+    def publish(self, advisor: Any, advisories: Any, at_once: bool) -> None:
+        """The plan from the advisories' inputs, when a second of the node's clock (sim time
+        under use_sim_time) has passed, or ``at_once``."""
+        now = self._now_s()
+        if now < self._last_s:                 # the clock went back (a bag played again)
+            self._last_s = -1e9
+        if self.publisher is None or not (
+                at_once or now - self._last_s >= PERIOD_SLACK * DIVERSION_PERIOD_S):
             return
-        self._last_steady_s = steady_s
+        self._last_s = now
         try:
             advice = live_diversion(advisor, self.positions, self.alternates, self._now_s(),
                                     advisories)

@@ -106,6 +106,8 @@ class MissionSummary:
     perf_factor_final: float = float("nan")
     invalid_advisories: int = 0
     input_completeness: str = ""      # what the recording lost, in words
+    diversion_last: Any = None        # the last diversion with options (None: none recorded)
+    track_latlon: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     recorder_lost: int = -1           # input samples the recorder counted lost (-1: not known)
     # time series for the plots (seconds on the summary's clock)
     series: dict[str, np.ndarray] = field(default_factory=dict)
@@ -130,6 +132,8 @@ class MissionData:
     trim: list[Any]
     turn: list[Any]
     origin: list[Any] = field(default_factory=list)
+    diversion: list[Any] = field(default_factory=list)
+    position: list[Any] = field(default_factory=list)
 
 
 def analyse_mission(data: MissionData, bag_path: str | Path = "",
@@ -160,6 +164,10 @@ def analyse_mission(data: MissionData, bag_path: str | Path = "",
     summary.windows = [_window_figures(w, data, clock, t_air) for w in
                        _windows(summary, first_turn, endurance_window_s)]
     summary.turns = _turns(data, clock, t_air, roll, turning)
+    planned = [d for d in data.diversion if d.options]
+    summary.diversion_last = planned[-1] if planned else None
+    summary.track_latlon = np.array([[p.latitude, p.longitude] for p in data.position
+                                     if math.isfinite(p.latitude)]).reshape(-1, 2)
     _turn_criteria(summary, data, clock)
     summary.turn_verdict = turn_verdict(summary, control_limits())
     summary.series = _series(data, clock, t_air, roll)
@@ -569,6 +577,11 @@ def write_report(s: MissionSummary, out_dir: str | Path, title: str = "OEI demo 
     if s.advised_turn_reason:
         lines += ["", f"The turn advisory's reason: {s.advised_turn_reason}"]
     lines += ["", "![speed](speed.png)", "", "![controls](controls.png)", ""]
+    if s.diversion_last is not None:
+        from oei_advisor.report.diversion_map import plot_diversion
+
+        if plot_diversion(s.diversion_last, s.track_latlon, out / "diversion.png"):
+            lines += ["![diversion](diversion.png)", ""]
     page = out / "report.md"
     page.write_text("\n".join(lines))
     return page

@@ -10,11 +10,13 @@ from typing import Any
 from oei_advisor_msgs.msg import (
     AirData,
     ControlSurfaces,
+    Diversion,
     EngineState,
     SpeedAdvisory,
     TrimAdvisory,
     TurnAdvisory,
 )
+from sensor_msgs.msg import NavSatFix
 from std_msgs.msg import Header
 
 from oei_advisor.advisor.advisor import Advisor
@@ -31,7 +33,8 @@ from oei_advisor.timebase import stamp_to_s
 TOPICS = {"/air_data": AirData, "/engine_state": EngineState,
           "/sim/control_surfaces": ControlSurfaces, "/advisor/speed": SpeedAdvisory,
           "/advisor/trim": TrimAdvisory, "/advisor/turn": TurnAdvisory,
-          "/sim/scenario_origin": Header}
+          "/sim/scenario_origin": Header, "/advisor/diversion": Diversion,
+          "/position": NavSatFix}
 
 
 def load_mission(bag_path: str | Path, topics: dict[str, str] | None = None,
@@ -48,7 +51,8 @@ def load_mission(bag_path: str | Path, topics: dict[str, str] | None = None,
     if advise_offline and not speed and get("/air_data") and get("/engine_state"):
         speed, trim, turn = offline_advisories(get("/air_data"), get("/engine_state"))
     return MissionData(get("/air_data"), get("/engine_state"), get("/sim/control_surfaces"),
-                       speed, trim, turn, get("/sim/scenario_origin"))
+                       speed, trim, turn, get("/sim/scenario_origin"),
+                       get("/advisor/diversion"), get("/position"))
 
 
 def offline_advisories(air: list, eng: list, period_s: float = 1.0,
