@@ -18,3 +18,5 @@ oei_advisor:
     ceiling_residual_climb_mps: 0.508 # 0 .. 5; 100 ft/min, the flight manual's convention
     publish_on_input: false           # true: an advisory per engine_state sample too
     frame_id: base_link
+    alternates: []                    # diversion alternates, ICAO codes, e.g. [YSSY, YWLM]
+    alternates_file: ""               # or a YAML of them (config/alternates.yaml); "": none

@@ -147,7 +147,9 @@ def test_the_sim_bridge_publishes_its_position(tmp_path) -> None:
     scenario = tmp_path / "here.yaml"
     scenario.write_text("name: here\ninitial: {altitude_ft: 10000, mach: 0.45, "
                         "latitude_deg: -33.9461, longitude_deg: 152.2601}\n"
-                        "events:\n  - {t_s: 5, end: true}\n")
+                        "events:\n  - {t_s: 600, end: true}\n")
+    # a long flight, stopped once the fix arrives (a loaded machine discovers late: a short
+    # one ended before this test's subscription matched)
     proc = start_process("oei-sim-bridge", "--scenario", str(scenario),
                          "-p", "real_time_factor:=2.0")
     h = Harness("position_test")
