@@ -48,8 +48,11 @@ $(STAMP)/package: $(STAMP)/msgs setup.py setup.cfg package.xml
 	@for f in $(VENV)/lib/oei_advisor/oei-*; do ln -sf ../lib/oei_advisor/$$(basename $$f) $(VENV)/bin/; done
 	@touch $@
 
+# two workers (the machine's two cores), a file per worker at a time (module fixtures, and the
+# tests of a file in their order); each worker takes a ROS domain of its own (test/conftest.py)
+PYTEST_WORKERS ?= 2
 test: setup
-	$(PY) -m pytest $(PYTEST_ARGS)
+	$(PY) -m pytest -n $(PYTEST_WORKERS) --dist loadfile $(PYTEST_ARGS)
 
 demo: setup
 	$(VENV)/bin/oei-demo $(DEMO_ARGS)

@@ -17,7 +17,12 @@ os.environ["FASTDDS_DEFAULT_PROFILES_FILE"] = LOOPBACK_PROFILE
 if "OEI_TEST_ROS_DOMAIN_ID" not in os.environ:
     # 1..100: a domain per test run, so a running demo and a test run never see each other.
     os.environ["OEI_TEST_ROS_DOMAIN_ID"] = str(1 + os.getpid() % 100)
-os.environ["ROS_DOMAIN_ID"] = os.environ["OEI_TEST_ROS_DOMAIN_ID"]
+# pytest-xdist's workers (gw0, gw1, ...) each take the next domain: two workers' nodes (each
+# named oei_advisor) must not see each other
+_worker = os.environ.get("PYTEST_XDIST_WORKER", "")
+_offset = int(_worker[2:]) + 1 if _worker.startswith("gw") and _worker[2:].isdigit() else 0
+os.environ["ROS_DOMAIN_ID"] = str(1 + (int(os.environ["OEI_TEST_ROS_DOMAIN_ID"]) - 1 + _offset)
+                                  % 100)
 
 import pytest  # noqa: E402
 

@@ -572,6 +572,12 @@ def write_report(s: MissionSummary, out_dir: str | Path, title: str = "OEI demo 
     for name, fig in figs:
         fig.savefig(out / name, dpi=100)
         plt.close(fig)
+    return _write_page(s, out, title)
+
+
+def _write_page(s: MissionSummary, out: Path, title: str) -> Path:
+    """report.md: the summary's rows, the turn's reason, the plots (the diversion's map when
+    the bag holds a plan)."""
     lines = [f"# {title}", "", "| | |", "| --- | --- |"]
     lines += [f"| {k} | {v} |" for k, v in summary_rows(s)]
     if s.advised_turn_reason:
