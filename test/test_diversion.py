@@ -259,3 +259,20 @@ def test_the_map_is_geojson(advisor) -> None:
     for lon, lat in ring[:-1]:
         d, _ = vincenty_inverse(ac.latitude_deg, ac.longitude_deg, lat, lon)
         assert d == pytest.approx(800e3, abs=1.0)
+
+
+def test_the_legs_add_up_to_the_plan(advisor) -> None:
+    """From 20,000 ft on one engine (above the ceiling: a drift-down first) to Brisbane: the
+    three legs' times, fuels and ground distances are the plan's; the drift-down ends at the
+    level the cruise flies."""
+    (bn,) = load_alternates(["YBBN"])
+    ac = Aircraft(-33.0, 152.5, 6096.0, 60_000.0, 9_000.0, EngineOut.RIGHT, delta_isa_k=10.0)
+    o = plan_one(advisor.cache, advisor.config, ac, bn, RESERVE_KG)
+    down, cruise, descent = o.legs
+    assert down.time_s > 0 and cruise.time_s > 0 and descent.time_s > 0
+    assert o.cruise_pressure_altitude_m < 6096.0
+    assert down.time_s + cruise.time_s + descent.time_s == pytest.approx(o.time_s, rel=1e-12)
+    trip = down.fuel_kg + cruise.fuel_kg + descent.fuel_kg
+    assert ac.fuel_mass_kg - trip == pytest.approx(o.fuel_at_arrival_kg, rel=1e-12)
+    assert down.ground_m + cruise.ground_m + descent.ground_m == pytest.approx(o.distance_m,
+                                                                               rel=1e-9)

@@ -79,6 +79,7 @@ class DiversionOption:
     reason: str
     headwind_mps: float = 0.0
     cruise_pressure_altitude_m: float = math.nan
+    legs: tuple[Legs, Legs, Legs] = (Legs(), Legs(), Legs())    # drift-down, cruise, descent
 
 
 def _drift_down(cache: AnalysisCache, cfg: AdvisorConfig, ac: Aircraft, usable: float,
@@ -159,7 +160,7 @@ def plan_one(cache: AnalysisCache, cfg: AdvisorConfig, ac: Aircraft, alt: Altern
     verdict, margin, reason = _verdict(alt, ac.fuel_mass_kg - trip, trip, reserve_kg, summary)
     return DiversionOption(alt.icao, alt.latitude_deg, alt.longitude_deg, alt.elevation_m, dist,
                            course, time, ac.fuel_mass_kg - trip, margin, verdict, reason, hw,
-                           level)
+                           level, (legs[0], cruise, legs[1]))
 
 
 def plan_diversion(cache: AnalysisCache, cfg: AdvisorConfig, ac: Aircraft,
