@@ -44,6 +44,7 @@ setup(
             "oei-report = oei_advisor.cli.report:main",
             "oei-foxglove = oei_advisor.nodes.foxglove_node:main",
             "oei-ctl = oei_advisor.cli.ctl:main",
+            "oei-fleet = oei_advisor.cli.fleet:main",
         ],
     },
 )

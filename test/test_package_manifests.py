@@ -37,7 +37,8 @@ ROSDEP_KEYS = {
 # they must be pinned in requirements.lock and named in the README as pip-only
 PIP_ONLY = {"jsbsim": "jsbsim", "mcap": "mcap", "mcap_ros2": "mcap-ros2-support",
             "zstandard": "zstandard", "rosbags": "rosbags", "foxglove": "foxglove-sdk",
-            "airportsdata": "airportsdata"}
+            "airportsdata": "airportsdata", "dask": "dask", "distributed": "distributed",
+            "pyarrow": "pyarrow"}
 
 
 def _imports(package_dir: Path) -> set[str]:
