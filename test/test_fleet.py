@@ -55,3 +55,69 @@ def test_a_missing_scheduler_is_one_line() -> None:
                "tcp://127.0.0.1:9")
     assert p.returncode == 2 and "Traceback" not in p.stderr
     assert "no Dask scheduler answers at tcp://127.0.0.1:9" in p.stderr
+
+
+@pytest.fixture(scope="module")
+def made_fleet(tmp_path_factory) -> tuple[Path, dict[str, float]]:
+    """tools/make_fleet.py's fleet from the whole loiter bag (700 s: the estimator takes steady
+    cruise only, and the slow-down to the endurance speed lasts some 250 s; from the first
+    300 s alone a 3 % factor read as 1.7 %)."""
+    import sys
+
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        from make_fleet import make_fleet
+    finally:
+        sys.path.pop(0)
+    d = tmp_path_factory.mktemp("made_fleet")
+    return d, make_fleet(d)
+
+
+def test_the_monitor_recovers_each_tails_factor_and_the_drift(made_fleet, tmp_path) -> None:
+    """The factors the fleet was made with (tools/make_fleet.py: VH-OEA 1.000, VH-OEB 1.030,
+    VH-OEC 1.015 per flight) against what the monitor finds, relative to the unscaled first
+    flight (whatever the source bag's own factor): each within the issue's 0.3 %, and VH-OEC's
+    drift within 20 % of its true one (1.5 % a flight of 0.194 h: 7.7 x its factor per 100
+    flight hours); VH-OEC flagged, the others not."""
+    import pyarrow.parquet as pq
+
+    fleet, factors = made_fleet
+    p = _fleet("monitor", str(fleet), "--workers", "2", "-o", str(tmp_path))
+    assert p.returncode == 0, p.stdout + p.stderr
+    rows = {r["flight"]: r for r in pq.read_table(tmp_path / "results.parquet").to_pylist()}
+    base = rows["VH-OEA_0"]["perf_factor"]
+    for name, factor in factors.items():
+        assert rows[name]["perf_factor"] / base == pytest.approx(factor, rel=0.003), name
+        assert rows[name]["tail"] == name.split("_")[0]
+    tails = {t["tail"]: t for t in pq.read_table(tmp_path / "tails.parquet").to_pylist()}
+    hours = rows["VH-OEC_0"]["hours"]
+    true_drift = 0.015 * 100.0 / hours                  # per 100 flight hours, fractional
+    assert tails["VH-OEC"]["drift_per_100_h"] == pytest.approx(true_drift, rel=0.2)
+    assert tails["VH-OEC"]["flagged"] and not tails["VH-OEA"]["flagged"] and \
+        not tails["VH-OEB"]["flagged"]
+    assert (tmp_path / "fleet.png").exists() and (tmp_path / "tail_VH-OEC.png").exists()
+
+
+@pytest.mark.dds
+def test_a_bag_says_whose_it_is(tmp_path) -> None:
+    """oei-record --tail writes the tail and the software version into metadata.yaml;
+    oei-bag info shows them."""
+    from oei_advisor_msgs.msg import AirData
+    from ros_harness import SENSOR, Harness, start_process, stop_process
+
+    bag = tmp_path / "b"
+    proc = start_process("oei-record", "-o", str(bag), "--tail", "VH-TST", "/air_data")
+    h = Harness("whose_test")
+    try:
+        # the recorder subscribes once a publisher tells it the topic's type
+        h.node.create_publisher(AirData, "/air_data", SENSOR)
+        assert h.spin_until(lambda: any(i.node_name == "oei_recorder" for i in
+                                        h.node.get_subscriptions_info_by_topic("/air_data")),
+                            60.0)
+    finally:
+        h.close()
+        assert stop_process(proc) == 0
+    info = subprocess.run([str(VENV_BIN / "oei-bag"), "info", str(bag)], capture_output=True,
+                          text=True, timeout=60)
+    assert "tail: VH-TST" in info.stdout and "recorded by: oei_advisor" in info.stdout, \
+        info.stdout + info.stderr

@@ -392,3 +392,15 @@ def read_bag(path: str | Path, *, strict: bool = False) -> Bag:
     messages.sort(key=lambda m: m.log_time_ns)
     return Bag(str(path), reports, messages)
 
+
+def custom_data(path: str | Path) -> dict[str, str]:
+    """A bag directory's metadata.yaml custom_data (the recorder's tail, software version and
+    loss figures); empty without one, or when it does not read."""
+    meta = Path(path) / "metadata.yaml"
+    if not meta.is_file():
+        return {}
+    try:
+        data = yaml.safe_load(meta.read_text())["rosbag2_bagfile_information"]
+        return {str(k): str(v) for k, v in (data.get("custom_data") or {}).items()}
+    except (OSError, yaml.YAMLError, KeyError, TypeError, AttributeError):
+        return {}

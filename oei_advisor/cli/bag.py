@@ -15,7 +15,7 @@ import sys
 from collections import Counter
 
 from oei_advisor.aircraft.loader import variant_names
-from oei_advisor.bag.reader import Bag, BagError, metadata_problems, read_bag
+from oei_advisor.bag.reader import Bag, BagError, custom_data, metadata_problems, read_bag
 from oei_advisor.bag.writer import BagWriter
 from oei_advisor.perf.model import DEFAULT_VARIANT
 
@@ -33,6 +33,10 @@ def cmd_info(args: argparse.Namespace) -> int:
     damage = _damage(bag)
     print(f"bag: {args.bag}  files: {len(bag.files)}  messages: {len(bag.messages)}  "
           f"duration: {bag.duration_s:.1f} s  intact: {'yes' if not damage else 'NO'}")
+    whose = custom_data(args.bag)
+    if whose.get("tail") or whose.get("software_version"):
+        print(f"  tail: {whose.get('tail') or '-'}  recorded by: "
+              f"{whose.get('software_version') or '-'}")
     for topic, info in sorted(bag.channels.items()):
         qos = info.qos[0] if info.qos else None
         q = f"{qos.reliability}/{qos.durability}" if qos else "?"

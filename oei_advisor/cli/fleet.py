@@ -1,6 +1,7 @@
 """oei-fleet: a fleet's bags through the advisor core on Dask, one task per bag.
 
     oei-fleet replay BAGS... --check [-o DIR] [--workers N | --scheduler tcp://HOST:8786]
+    oei-fleet monitor BAGS... [-o DIR] [--tail FLIGHT=TAIL ...]
 
 A BAGS path is a bag (a rosbag2 directory, or an .mcap file) or a directory of bags. An
 embedded LocalCluster listens on 127.0.0.1 only, its dashboard off unless --dashboard (then on
@@ -16,7 +17,7 @@ import sys
 from pathlib import Path
 
 from oei_advisor.fleet.cluster import FleetError, open_client
-from oei_advisor.fleet.flight_tasks import replay_flight
+from oei_advisor.fleet.flight_tasks import monitor_flight, replay_flight
 
 
 def _is_bag_dir(p: Path) -> bool:
@@ -94,6 +95,81 @@ def cmd_replay(args: argparse.Namespace) -> int:
     return 1 if bad and args.check else 0
 
 
+def _with_tails(rows: list[dict], mapping: list[str]) -> list[dict]:
+    """--tail FLIGHT=TAIL entries over what the bags' metadata says."""
+    given = dict(m.split("=", 1) for m in mapping if "=" in m)
+    return [{**r, "tail": given.get(r["flight"], r.get("tail", ""))} for r in rows]
+
+
+def _plot_trends(rows: list[dict], out_dir: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig_all, ax_all = plt.subplots(figsize=(8, 5))
+    by_tail: dict[str, list[dict]] = {}
+    for r in rows:
+        if r["verdict"] == "OK":
+            by_tail.setdefault(r["tail"] or "(no tail)", []).append(r)
+    for tail, flights in sorted(by_tail.items()):
+        flights.sort(key=lambda r: r["start_s"])
+        hours, h = [], 0.0
+        for r in flights:
+            hours.append(h)
+            h += r["hours"]
+        factors = [r["perf_factor"] for r in flights]
+        ax_all.plot(hours, factors, "o-", label=tail)
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.errorbar(hours, factors, yerr=[r["perf_factor_spread"] / 2 for r in flights],
+                    fmt="o-")
+        ax.set(xlabel="flight hours", ylabel="perf factor (settled, IQR)", title=tail)
+        fig.tight_layout()
+        fig.savefig(out_dir / f"tail_{tail}.png", dpi=90)
+        plt.close(fig)
+    ax_all.set(xlabel="flight hours (each tail's own)", ylabel="perf factor",
+               title="the fleet's perf factors")
+    ax_all.legend(fontsize=8)
+    fig_all.tight_layout()
+    fig_all.savefig(out_dir / "fleet.png", dpi=90)
+    plt.close(fig_all)
+
+
+def cmd_monitor(args: argparse.Namespace) -> int:
+    from oei_advisor.fleet.trends import tail_trends
+
+    paths = bag_paths(args.bags)
+    client = open_client(args.scheduler, args.workers, args.dashboard)
+    try:
+        rows = _with_tails(run_tasks(client, monitor_flight, paths), args.tail)
+    finally:
+        cluster = None if args.scheduler else client.cluster
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    for r in rows:
+        what = f"perf factor {r['perf_factor']:.4f} (IQR {r['perf_factor_spread']:.4f})" \
+            if r["verdict"] == "OK" else r["reason"]
+        print(f"{r['verdict']:5} {r['flight']} [{r['tail'] or '-'}]: {what}")
+    trends = tail_trends(rows, args.drift_threshold)
+    for t in trends:
+        print(f"tail {t.tail}: {t.flights} flights, {t.first_factor:.4f} -> {t.last_factor:.4f},"
+              f" drift {100 * t.drift_per_100_h:+.2f} % per 100 flight hours"
+              f"{'  FLAGGED' if t.flagged else ''}")
+    if args.out:
+        out = Path(args.out)
+        write_results(rows, out, "Fleet monitor")
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        pq.write_table(pa.table({f: [getattr(t, f) for t in trends]
+                                 for f in ("tail", "flights", "first_factor", "last_factor",
+                                           "drift_per_100_h", "flagged")}),
+                       out / "tails.parquet")
+        _plot_trends(rows, out)
+    return 1 if any(r["verdict"] != "OK" for r in rows) else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="oei-fleet", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -109,6 +185,22 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--dashboard", action="store_true",
                    help="the embedded cluster's dashboard, on 127.0.0.1:8787")
     s.set_defaults(func=cmd_replay)
+    m = sub.add_parser("monitor", help="per flight the perf factor, per tail its trend")
+    m.add_argument("bags", nargs="+", help="bags, or directories of bags")
+    m.add_argument("-o", "--out", default="", help="results, tails.parquet and plots here")
+    m.add_argument("--tail", action="append", default=[], metavar="FLIGHT=TAIL",
+                   help="a flight's tail, over its metadata's (repeatable)")
+    m.add_argument("--drift-threshold", type=float, default=0.02,
+                   help="flag a tail whose factor drifts more than this per 100 flight hours")
+    for sp in (s, m):
+        if sp is m:
+            sp.add_argument("--workers", type=int, default=0,
+                            help="the embedded cluster's worker processes (default: the cores)")
+            sp.add_argument("--scheduler", default="",
+                            help="an existing scheduler, tcp://HOST:PORT")
+            sp.add_argument("--dashboard", action="store_true",
+                            help="the embedded cluster's dashboard, on 127.0.0.1:8787")
+    m.set_defaults(func=cmd_monitor)
     return p
 
 

@@ -182,6 +182,17 @@ class RecorderNode(Node):
                 "dropped_before_clock": str(self.dropped_before_clock)}
 
 
+def _whose(tail: str) -> dict[str, str]:
+    """The bag's owner and maker: the tail (when given) and this software's version."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        software = f"oei_advisor {version('oei_advisor')}"
+    except PackageNotFoundError:
+        software = "oei_advisor (not installed)"
+    return {"software_version": software, **({"tail": tail} if tail else {})}
+
+
 def _parse(own: list[str]) -> argparse.Namespace:
     """The recorder's own options, each checked (one line and exit 2 on a bad one)."""
     parser = argparse.ArgumentParser(
@@ -198,6 +209,9 @@ def _parse(own: list[str]) -> argparse.Namespace:
                         help="Split files at this size in bytes (0: never).")
     parser.add_argument("--max-duration", type=float, default=0.0,
                         help="Split files after this many seconds of log time (0: never).")
+    parser.add_argument("--tail", default="",
+                        help="The aircraft's tail number, written into the bag's metadata (with "
+                             "the software version) for the fleet tools.")
     parser.add_argument("--flush-period", type=float, default=1.0,
                         help="Close the open chunk at least this often, in seconds: a kill -9 "
                              "loses at most this much.")
@@ -229,6 +243,7 @@ def main(argv: list[str] | None = None) -> int:
     except (FileExistsError, OSError) as exc:
         print(f"oei-record: {exc}", file=sys.stderr)
         return 2
+    writer.custom_data.update(_whose(args.tail))
     rclpy.init(args=full)
     node = None
     try:
