@@ -121,3 +121,47 @@ def test_a_bag_says_whose_it_is(tmp_path) -> None:
                           text=True, timeout=60)
     assert "tail: VH-TST" in info.stdout and "recorded by: oei_advisor" in info.stdout, \
         info.stdout + info.stderr
+
+
+def test_a_worker_killed_mid_run_loses_no_bag(fleet_dir) -> None:
+    """One of the two worker processes killed (SIGKILL) while it replays: every bag still
+    ends with a result (done, or LOST with the reason: never missing, never the fleet's
+    crash), and a rerun gives every sample bag its PASS."""
+    import os
+    import signal
+    import threading
+    import time
+
+    from oei_advisor.cli.fleet import bag_paths, run_tasks
+    from oei_advisor.fleet.cluster import open_client
+    from oei_advisor.fleet.flight_tasks import replay_flight
+
+    paths = bag_paths([str(fleet_dir)])
+    client = open_client(workers=2)
+    killed: list[int] = []
+    try:
+        pids = client.run(os.getpid)                 # {worker address: its process id}
+
+        def kill_one_when_busy() -> None:
+            deadline = time.monotonic() + 120
+            while time.monotonic() < deadline and not killed:
+                busy = [w for w, tasks in client.processing().items() if tasks]
+                if busy:
+                    os.kill(pids[busy[0]], signal.SIGKILL)
+                    killed.append(pids[busy[0]])
+                time.sleep(0.05)
+        killer = threading.Thread(target=kill_one_when_busy, daemon=True)
+        killer.start()
+        rows = run_tasks(client, replay_flight, paths)
+        killer.join(timeout=5)
+        assert killed, "no worker was busy to kill"
+        assert [r["path"] for r in rows] == paths
+        assert all(r["verdict"] in ("PASS", "ERROR", "LOST") for r in rows), rows
+        again = {Path(r["path"]).name: r["verdict"] for r in
+                 run_tasks(client, replay_flight, [r["path"] for r in rows
+                                                   if r["verdict"] != "ERROR"])}
+        assert all(again[n] == "PASS" for n in SAMPLES), again
+    finally:
+        cluster = client.cluster
+        client.close()
+        cluster.close()

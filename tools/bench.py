@@ -25,6 +25,7 @@
   fuzz        tools/fuzz_advisor.py: 10,000 malformed inputs against a live node
   attack      tools/attack_advisor.py: service storm, raw-bytes flood, lifecycle storm
   diversion   one live diversion update of 50 alternates
+  fleet       oei-fleet replay of 16 bags on 1 and 2 Dask workers (fleet_x)
   services    advisor/evaluate and advisor/plan_patrol over DDS: call -> response (median,
               p90; varied conditions, after one warm-up call each)
 
@@ -553,6 +554,43 @@ def bench_diversion() -> None:
            diversion_50_ms=float(np.median(times)))
 
 
+def bench_fleet(bags: int = 16) -> None:
+    """oei-fleet's replay of 16 bags (the loiter sample, copied) on an embedded LocalCluster of
+    1 and of 2 worker processes: the speed-up, and the verdicts against a serial replay in this
+    process (they must be the same)."""
+    import shutil
+    import tempfile
+
+    from oei_advisor.cli.fleet import bag_paths, run_tasks
+    from oei_advisor.fleet.cluster import open_client
+    from oei_advisor.fleet.flight_tasks import replay_flight
+
+    keys = ("flight", "verdict", "compared", "skipped", "differences")
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(bags):
+            shutil.copytree(ROOT / "bags" / "oei_loiter", Path(tmp) / f"flight_{i:02d}")
+        paths = bag_paths([tmp])
+        serial = [{k: r[k] for k in keys} for r in map(replay_flight, paths)]
+        walls, agree = {}, []
+        for workers in (1, 2):
+            client = open_client(workers=workers)
+            try:
+                client.run(lambda: None)            # the workers up before the clock starts
+                t0 = time.perf_counter()
+                rows = run_tasks(client, replay_flight, paths)
+                walls[workers] = time.perf_counter() - t0
+            finally:
+                cluster = client.cluster
+                client.close()
+                cluster.close()
+            agree.append([{k: r.get(k) for k in keys} for r in rows] == serial)
+    same = all(agree)
+    report(f"fleet: {bags} bags replayed on Dask, 1 and 2 worker processes",
+           f"{walls[1]:.1f} s / {walls[2]:.1f} s: x{walls[1] / walls[2]:.2f}; verdicts "
+           f"{'the same as' if same else 'DIFFERENT FROM'} a serial replay",
+           fleet_x=walls[1] / walls[2], fleet_1_worker_s=walls[1])
+
+
 def bench_services(calls: int = 200) -> None:
     """The two services over DDS, the advisor in its own process: the wall time from
     call_async to the response, varied requests (a warm-up call first: the probe advisor and
@@ -620,7 +658,7 @@ def main() -> int:
                "bridge": bench_bridge, "recorder": bench_recorder, "replay": bench_replay,
                "player": bench_player, "player_timing": bench_player_timing,
                "writer": bench_writer, "fuzz": bench_fuzz, "attack": bench_attack,
-               "diversion": bench_diversion,
+               "diversion": bench_diversion, "fleet": bench_fleet,
                "services": bench_services}
     for name, fn in benches.items():
         if args.only is None or name in args.only:

@@ -57,8 +57,14 @@ def run_tasks(client, fn, paths: list[str]) -> list[dict]:
     return [results[p] for p in paths]
 
 
-def write_results(rows: list[dict], out_dir: Path, title: str) -> None:
-    """results.parquet (pyarrow) and summary.md in ``out_dir``."""
+REPLAY_COLUMNS = ("flight", "verdict", "compared", "differences", "reason")
+MONITOR_COLUMNS = ("flight", "tail", "verdict", "perf_factor", "perf_factor_spread", "hours",
+                   "engine_changes", "advised_minus_flown_tas_mps", "reason")
+
+
+def write_results(rows: list[dict], out_dir: Path, title: str,
+                  shown: tuple[str, ...] = REPLAY_COLUMNS) -> None:
+    """results.parquet (pyarrow: every field) and summary.md (the ``shown`` ones)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
@@ -66,10 +72,12 @@ def write_results(rows: list[dict], out_dir: Path, title: str) -> None:
     columns = sorted({k for r in rows for k in r})
     pq.write_table(pa.table({c: [r.get(c) for r in rows] for c in columns}),
                    out_dir / "results.parquet")
-    lines = [f"# {title}", "", "| flight | verdict | compared | differences | reason |",
-             "| --- | --- | --- | --- | --- |"]
-    lines += [f"| {r['flight']} | {r['verdict']} | {r.get('compared', '')} | "
-              f"{r.get('differences', '')} | {r.get('reason', '')} |" for r in rows]
+
+    def cell(v) -> str:
+        return f"{v:.4f}" if isinstance(v, float) else str(v if v is not None else "")
+    lines = [f"# {title}", "", "| " + " | ".join(shown) + " |",
+             "| " + " | ".join("---" for _ in shown) + " |"]
+    lines += ["| " + " | ".join(cell(r.get(c)) for c in shown) + " |" for r in rows]
     (out_dir / "summary.md").write_text("\n".join(lines) + "\n")
 
 
@@ -158,7 +166,7 @@ def cmd_monitor(args: argparse.Namespace) -> int:
               f"{'  FLAGGED' if t.flagged else ''}")
     if args.out:
         out = Path(args.out)
-        write_results(rows, out, "Fleet monitor")
+        write_results(rows, out, "Fleet monitor", MONITOR_COLUMNS)
         import pyarrow as pa
         import pyarrow.parquet as pq
 
