@@ -68,6 +68,7 @@ AIRCRAFT = load_aircraft()
 OEI_BANK_DEG = math.degrees(AIRCRAFT.limits.bank_toward_live_engine_rad)
 SPIN_EVERY_PUBLISHES = 5
 ORIGIN_EVERY_PUBLISHES = 50
+POSITION_EVERY_PUBLISHES = 10     # a GNSS fix at 5 Hz of the 50 Hz samples (receivers: 1-10 Hz)
 
 def _range(lo: float, hi: float) -> dict:
     return {"floating_point_range": [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]}
@@ -222,7 +223,8 @@ class SimBridgeNode(Node):
             self.pub_air.publish(air_data_to_msg(air, self.frame_id))
         if eng is not None:
             self.pub_eng.publish(engine_state_to_msg(eng, self.frame_id))
-        fix = position_sample(s, now)
+        fix = position_sample(s, now) if self.publish_count % POSITION_EVERY_PUBLISHES == 1 \
+            else None
         if fix is not None:
             self.pub_pos.publish(position_to_msg(fix))
         cmd = self.flight.last_commands
