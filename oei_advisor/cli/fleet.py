@@ -62,6 +62,26 @@ MONITOR_COLUMNS = ("flight", "tail", "verdict", "perf_factor", "perf_factor_spre
                    "engine_changes", "advised_minus_flown_tas_mps", "reason")
 
 
+def _on_the_engine(args: argparse.Namespace, fn, paths: list[str]) -> list[dict]:
+    """run_tasks on the engine the options name; an embedded cluster is closed after."""
+    client = open_client(args.scheduler, args.workers, args.dashboard)
+    try:
+        return run_tasks(client, fn, paths)
+    finally:
+        cluster = None if args.scheduler else client.cluster
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _engine_options(sp: argparse.ArgumentParser) -> None:
+    sp.add_argument("--workers", type=int, default=0,
+                    help="the embedded cluster's worker processes (default: the cores)")
+    sp.add_argument("--scheduler", default="", help="an existing scheduler, tcp://HOST:PORT")
+    sp.add_argument("--dashboard", action="store_true",
+                    help="the embedded cluster's dashboard, on 127.0.0.1:8787")
+
+
 def write_results(rows: list[dict], out_dir: Path, title: str,
                   shown: tuple[str, ...] = REPLAY_COLUMNS) -> None:
     """results.parquet (pyarrow: every field) and summary.md (the ``shown`` ones)."""
@@ -83,14 +103,7 @@ def write_results(rows: list[dict], out_dir: Path, title: str,
 
 def cmd_replay(args: argparse.Namespace) -> int:
     paths = bag_paths(args.bags)
-    client = open_client(args.scheduler, args.workers, args.dashboard)
-    try:
-        rows = run_tasks(client, replay_flight, paths)
-    finally:
-        cluster = None if args.scheduler else client.cluster
-        client.close()
-        if cluster is not None:
-            cluster.close()
+    rows = _on_the_engine(args, replay_flight, paths)
     for r in rows:
         why = f"; {r['reason']}" if r.get("reason") else ""
         print(f"{r['verdict']:5} {r['flight']}: {r.get('compared', 0)} compared, "
@@ -147,14 +160,7 @@ def cmd_monitor(args: argparse.Namespace) -> int:
     from oei_advisor.fleet.trends import tail_trends
 
     paths = bag_paths(args.bags)
-    client = open_client(args.scheduler, args.workers, args.dashboard)
-    try:
-        rows = _with_tails(run_tasks(client, monitor_flight, paths), args.tail)
-    finally:
-        cluster = None if args.scheduler else client.cluster
-        client.close()
-        if cluster is not None:
-            cluster.close()
+    rows = _with_tails(_on_the_engine(args, monitor_flight, paths), args.tail)
     for r in rows:
         what = f"perf factor {r['perf_factor']:.4f} (IQR {r['perf_factor_spread']:.4f})" \
             if r["verdict"] == "OK" else r["reason"]
@@ -187,11 +193,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("bags", nargs="+", help="bags, or directories of bags")
     s.add_argument("--check", action="store_true", help="exit 1 if a bag does not PASS")
     s.add_argument("-o", "--out", default="", help="write results.parquet and summary.md here")
-    s.add_argument("--workers", type=int, default=0,
-                   help="the embedded cluster's worker processes (default: the cores)")
-    s.add_argument("--scheduler", default="", help="an existing scheduler, tcp://HOST:PORT")
-    s.add_argument("--dashboard", action="store_true",
-                   help="the embedded cluster's dashboard, on 127.0.0.1:8787")
+    _engine_options(s)
     s.set_defaults(func=cmd_replay)
     m = sub.add_parser("monitor", help="per flight the perf factor, per tail its trend")
     m.add_argument("bags", nargs="+", help="bags, or directories of bags")
@@ -200,14 +202,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a flight's tail, over its metadata's (repeatable)")
     m.add_argument("--drift-threshold", type=float, default=0.02,
                    help="flag a tail whose factor drifts more than this per 100 flight hours")
-    for sp in (s, m):
-        if sp is m:
-            sp.add_argument("--workers", type=int, default=0,
-                            help="the embedded cluster's worker processes (default: the cores)")
-            sp.add_argument("--scheduler", default="",
-                            help="an existing scheduler, tcp://HOST:PORT")
-            sp.add_argument("--dashboard", action="store_true",
-                            help="the embedded cluster's dashboard, on 127.0.0.1:8787")
+    _engine_options(m)
     m.set_defaults(func=cmd_monitor)
     return p
 
