@@ -190,7 +190,8 @@ def test_the_cruise_fuel_agrees_with_a_fine_step_integration(advisor) -> None:
     """At a level that holds and at the alternate's elevation (sea level, 50 t), so neither a
     drift-down nor a descent: the plan's fuel to Brisbane against the model's fuel flow at the
     best-range speed integrated in 1 km steps at the falling mass. The plan burns at the start
-    mass: within 3 % above, never 1 % below."""
+    mass: within 3 % above, never 1 % below. (The reference is the model itself: this holds the
+    planner's leg arithmetic, a consistency check, not the physics.)"""
     from oei_advisor.perf.point import analyse_point
 
     (bn,) = load_alternates(["YBBN"])
