@@ -39,6 +39,22 @@ def test_the_calibrated_aircraft_is_the_default_and_the_stock_737_stays_selectab
         Jsbsim737(InitialConditions(), aircraft="747")
 
 
+@pytest.mark.parametrize("latitude_deg", [float("nan"), -33.9461, 60.0])
+def test_the_start_flies_the_asked_mach_and_altitude_wherever_it_is(latitude_deg):
+    """A start position set after the Mach made JSBSim fly M 0.4516 for 0.468 at 34° S (the
+    demo off Sydney flew 3.5 % slow). Expected: the scenario's own figures (M 0.468, 10,000 ft
+    above sea level, heading 225°); JSBSim's trim may move the Mach by its own 0.1 %."""
+    lat = math.radians(latitude_deg)
+    lon = math.radians(152.26) if math.isfinite(lat) else float("nan")
+    sim = Jsbsim737(InitialConditions(altitude_m=10_000 * FT, mach=0.468,
+                                      heading_rad=math.radians(225.0), latitude_rad=lat,
+                                      longitude_rad=lon))
+    assert sim.fdm["velocities/mach"] == pytest.approx(0.468, rel=1e-3)
+    assert sim.fdm["position/h-sl-ft"] == pytest.approx(10_000.0, abs=1.0)
+    if math.isfinite(lat):
+        assert sim.fdm["position/lat-geod-deg"] == pytest.approx(latitude_deg, abs=1e-6)
+
+
 def test_shipped_files_are_what_the_builder_makes(tmp_path):
     """Edits go through oei_advisor/sim/aircraft_737_300.py (tools/make_sim_aircraft.py)."""
     built = build(jsbsim.get_default_root_dir(), tmp_path)

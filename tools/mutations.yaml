@@ -282,3 +282,52 @@
   replace: "        report.error = \"\""
   tests: ["test/test_bag_salvage.py::test_a_flipped_summary_offset_is_damage"]
   why: a summary a seeking reader refuses is damage, whatever the linear scan reads
+
+- id: diversion-never-short
+  file: oei_advisor/diversion/planner.py
+  find: "    if margin < 0:"
+  replace: "    if margin < -1e9:"
+  tests: ["test/test_diversion.py::test_the_done_when_case"]
+  why: an alternate beyond the fuel above the reserve is NOT REACHABLE
+
+- id: diversion-never-marginal
+  file: oei_advisor/diversion/planner.py
+  find: "    if margin < MARGINAL_FRACTION * trip_fuel:"
+  replace: "    if False:"
+  tests: ["test/test_diversion.py::test_fuel_at_the_reserve_is_marginal_and_a_headwind_costs"]
+  why: fuel just over the reserve is MARGINAL
+
+- id: diversion-wind-ignored
+  file: oei_advisor/diversion/planner.py
+  find: "    hw = headwind_mps(ac.wind_east_mps, ac.wind_north_mps, course)"
+  replace: "    hw = 0.0"
+  tests: ["test/test_diversion.py::test_fuel_at_the_reserve_is_marginal_and_a_headwind_costs"]
+  why: the plan flies the wind along the track
+
+- id: position-jump-ignored
+  file: oei_advisor/diversion/position.py
+  find: "            if not _plausible(ref, p, limit):"
+  replace: "            if False:"
+  tests: ["test/test_diversion.py::test_stale_future_and_jumping_positions_are_refused"]
+  why: a position that jumps faster than the aircraft can fly gives no plan
+
+- id: position-range-ignored
+  file: oei_advisor/diversion/position.py
+  find: "    if abs(p.latitude_deg) > 90.0 or abs(p.longitude_deg) > 180.0:"
+  replace: "    if False:"
+  tests: ["test/test_diversion.py::test_a_bad_fix_is_refused_with_the_rule"]
+  why: a latitude beyond ±90° or a longitude beyond ±180° is no position
+
+- id: diversion-leg-always-agrees
+  file: oei_advisor/report/diversion_leg.py
+  find: "        return self.compared and abs(self.fuel_error()) <= LEG_TOLERANCE and \\"
+  replace: "        return self.compared or abs(self.fuel_error()) <= LEG_TOLERANCE and \\"
+  tests: ["test/test_diversion_leg.py::test_the_leg_disagrees_on_a_planted_fault_beyond_3_percent"]
+  why: the demo's diversion leg agrees only when the plan's fuel and time are within 3 %
+
+- id: divert-takes-the-unreachable
+  file: oei_advisor/sim/diversion_steering.py
+  find: "        reachable = [o for o in options if o.verdict != NOT_REACHABLE and"
+  replace: "        reachable = [o for o in options if True and"
+  tests: ["test/test_diversion_leg.py::test_the_divert_takes_the_best_reachable_alternate_and_then_keeps_to_it"]
+  why: the sim diverts to the best alternate it can reach

@@ -16,5 +16,7 @@ float64 fuel_at_arrival_kg
 float64 reserve_margin_kg       # fuel at arrival less the larger of the reserve and the alternate's minimum
 float64 headwind_mps            # along the initial course, + against
 float64 cruise_pressure_altitude_m
+float64 cruise_tas_mps          # the cruise leg's wind-corrected best-range speed (NaN: none)
+float64 cruise_fuel_flow_kgps   # the cruise leg's fuel flow on the live engines, x the perf factor
 uint8 verdict
 string reason                   # in words, for people (nm, kt, ft, kg)

@@ -23,7 +23,7 @@ from oei_advisor.sim.scenario import ScenarioError, load_scenario
 # /clock is not recorded: the player regenerates it from the log times (oei-play --clock)
 RECORDED_TOPICS = ("/air_data", "/engine_state", "/sim/control_surfaces", "/advisor/speed",
                    "/advisor/trim", "/advisor/turn", "/diagnostics", "/sim/scenario_origin",
-                   "/position", "/advisor/diversion")
+                   "/position", "/advisor/diversion", "/sim/diversion_start")
 DISCOVERY_WAIT_S = 2.0
 
 

@@ -25,3 +25,8 @@ def destination(lat_deg: float, lon_deg: float, course_rad: float, distance_m: f
     """(lat, lon) reached along the geodesic from a point, a course and a distance."""
     lon, lat, _ = _geod().fwd(lon_deg, lat_deg, math.degrees(course_rad), distance_m)
     return float(lat), float(lon)
+
+
+def track_length_m(lat_deg: list[float], lon_deg: list[float]) -> float:
+    """The length of a track along the geodesics between its points, m (Geod.line_length)."""
+    return float(_geod().line_length(lon_deg, lat_deg)) if len(lat_deg) > 1 else 0.0

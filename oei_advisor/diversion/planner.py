@@ -79,6 +79,8 @@ class DiversionOption:
     reason: str
     headwind_mps: float = 0.0
     cruise_pressure_altitude_m: float = math.nan
+    cruise_tas_mps: float = math.nan           # the speed the cruise leg flies
+    cruise_fuel_flow_kgps: float = math.nan    # its fuel flow, x the perf factor
     legs: tuple[Legs, Legs, Legs] = (Legs(), Legs(), Legs())    # drift-down, cruise, descent
 
 
@@ -160,7 +162,8 @@ def plan_one(cache: AnalysisCache, cfg: AdvisorConfig, ac: Aircraft, alt: Altern
     verdict, margin, reason = _verdict(alt, ac.fuel_mass_kg - trip, trip, reserve_kg, summary)
     return DiversionOption(alt.icao, alt.latitude_deg, alt.longitude_deg, alt.elevation_m, dist,
                            course, time, ac.fuel_mass_kg - trip, margin, verdict, reason, hw,
-                           level, (legs[0], cruise, legs[1]))
+                           level, best.tas_mps, best.fuel_flow_kgps * ac.perf_factor,
+                           (legs[0], cruise, legs[1]))
 
 
 def plan_diversion(cache: AnalysisCache, cfg: AdvisorConfig, ac: Aircraft,

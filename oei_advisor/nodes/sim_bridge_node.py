@@ -5,7 +5,9 @@ Publishes ``air_data``, ``engine_state`` and ``sim/control_surfaces`` at ``publi
 possible, N = N times real time), so a node with ``use_sim_time`` works with the bridge whatever
 the rate. Serves ``sim/set_engine_failure``. With ``follow_advisor`` the autopilot
 flies the advised target speed from ``advisor/speed`` and the advised bank from
-``advisor/trim``. ``--scenario FILE`` (or the ``scenario_file`` parameter) plays a YAML
+``advisor/trim``; a scenario's ``divert`` event turns onto the course to the best alternate
+of ``advisor/diversion`` and follows it (and says when and where on
+``sim/diversion_start``). ``--scenario FILE`` (or the ``scenario_file`` parameter) plays a YAML
 timeline to its end and exits.
 """
 
@@ -21,6 +23,7 @@ from oei_advisor_msgs.msg import (
     AdvisoryStatus,
     AirData,
     ControlSurfaces,
+    Diversion,
     EngineState,
     SpeedAdvisory,
     TrimAdvisory,
@@ -45,6 +48,8 @@ from oei_advisor.aircraft.loader import load_aircraft
 from oei_advisor.nodes.cli_args import node_parser, run_node, split_args
 from oei_advisor.ros.conversions import air_data_to_msg, engine_state_to_msg, s_to_stamp
 from oei_advisor.ros.diversion_messages import position_to_msg
+from oei_advisor.sim.autopilot import wrap_pi
+from oei_advisor.sim.diversion_steering import DiversionSteering, PlannedOption
 from oei_advisor.sim.events import apply_event
 from oei_advisor.sim.faults import FaultInjector
 from oei_advisor.sim.flight import SimulatedFlight
@@ -147,8 +152,7 @@ class SimBridgeNode(Node):
         self.origin.stamp = s_to_stamp(self.epoch_s)
         self.pub_origin.publish(self.origin)
         self.create_service(SetEngineFailure, "sim/set_engine_failure", self._on_set_failure)
-        self.create_subscription(SpeedAdvisory, "advisor/speed", self._on_speed, LATCHED_QOS)
-        self.create_subscription(TrimAdvisory, "advisor/trim", self._on_trim, LATCHED_QOS)
+        self._follow_the_advisor()
         self.param_client = self.create_client(SetParameters,
                                                f"{p('advisor_node')}/set_parameters")
         self.advised_tas_mps = float("nan")
@@ -161,6 +165,18 @@ class SimBridgeNode(Node):
             f"JSBSim {p('aircraft')} at {ic.altitude_m:.0f} m, gross {ic.gross_mass_kg:.0f} kg, "
             f"real_time_factor {self.rtf:g}" +
             (f", scenario '{self.scenario.name}'" if self.scenario else ""))
+
+    def _follow_the_advisor(self) -> None:
+        """What the bridge takes from the advisor: the speed and bank to fly, and the plan a
+        divert flies to (and where it says when and where it diverted)."""
+        self.create_subscription(SpeedAdvisory, "advisor/speed", self._on_speed, LATCHED_QOS)
+        self.create_subscription(TrimAdvisory, "advisor/trim", self._on_trim, LATCHED_QOS)
+        self.steering = DiversionSteering()
+        self.create_subscription(Diversion, "advisor/diversion", self._on_diversion, LATCHED_QOS)
+        # when a divert began and to where (the ICAO code in frame_id), latched and repeated
+        # like the origin: the report times the diversion leg from it
+        self.pub_divert = self.create_publisher(Header, "sim/diversion_start", LATCHED_QOS)
+        self.divert_start: Header | None = None
 
     # -- callbacks --------------------------------------------------------------------------
     def _on_set_failure(self, req: SetEngineFailure.Request, res: SetEngineFailure.Response
@@ -186,6 +202,25 @@ class SimBridgeNode(Node):
         if msg.status.validity != AdvisoryStatus.INVALID and math.isfinite(msg.advised.bank_rad):
             self.advised_bank_rad = msg.advised.bank_rad
 
+    def _on_diversion(self, msg: Diversion) -> None:
+        self.steering.on_plan(msg.status.validity != AdvisoryStatus.INVALID, msg.status.reason,
+                              [PlannedOption(o.icao, o.initial_course_rad, o.verdict)
+                               for o in msg.options])
+
+    def _divert(self, bank_rad: float) -> None:
+        icao = self.steering.start()
+        if not icao:
+            self.get_logger().warning(f"scenario: divert: not diverting, "
+                                      f"{self.steering.why_not()}")
+            return
+        change = wrap_pi(self.steering.course_rad - self.flight.sim.state().heading_rad)
+        self.get_logger().info(f"scenario: diverting to {icao}, course "
+                               f"{math.degrees(self.steering.course_rad) % 360:.0f} deg true")
+        if abs(change) > math.radians(1.0):
+            self.flight.start_turn(change, bank_rad)
+        self.divert_start = Header(stamp=s_to_stamp(self.stamp()), frame_id=icao)
+        self.pub_divert.publish(self.divert_start)
+
     def _apply(self, event: Event) -> None:
         self.get_logger().info(f"scenario: {event.describe()}")
         outcome = apply_event(event, self.flight, self.faults)
@@ -193,6 +228,8 @@ class SimBridgeNode(Node):
             self.follow_advisor = outcome.follow_advisor
         if outcome.set_objective is not None:
             self._set_advisor_objective(outcome.set_objective)
+        if outcome.divert_bank_rad is not None:
+            self._divert(outcome.divert_bank_rad)
         if outcome.end:
             self.finished = True
 
@@ -217,6 +254,8 @@ class SimBridgeNode(Node):
             # again every 50 samples (1 s at 50 Hz): a recorder that subscribed before it saw the
             # publisher as latched (a race in discovery) would otherwise never get it
             self.pub_origin.publish(self.origin)
+            if self.divert_start is not None:
+                self.pub_divert.publish(self.divert_start)
         air, eng = self.faults.apply(self.flight.time_s, air_data_sample(s, now),
                                      engine_state_sample(s, now, self.engine_sides))
         if air is not None:
@@ -238,9 +277,12 @@ class SimBridgeNode(Node):
         self.pub_ctl.publish(ctl)
 
     def _follow(self) -> None:
+        t = self.flight.targets
+        if self.steering.active and not self.flight.turning and \
+                math.isfinite(self.steering.course_rad):
+            t.heading_rad = self.steering.course_rad % (2 * math.pi)
         if not self.follow_advisor:
             return
-        t = self.flight.targets
         if math.isfinite(self.advised_tas_mps):
             t.tas_mps = self.advised_tas_mps
         if math.isfinite(self.advised_altitude_m):

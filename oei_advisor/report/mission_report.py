@@ -15,6 +15,8 @@ from oei_advisor.aircraft.loader import load_aircraft
 from oei_advisor.bag.completeness import completeness
 from oei_advisor.enums import Objective, Validity
 from oei_advisor.perf.turning import tighter_margin
+from oei_advisor.report.diversion_leg import DiversionLeg, diversion_leg
+from oei_advisor.report.steady_flight import SETTLE_BAND_MPS, SETTLE_MIN_S, settled_from
 from oei_advisor.timebase import stamp_to_s
 from oei_advisor.units import FT_TO_M, KT_TO_MPS, NM_TO_M
 
@@ -23,14 +25,6 @@ SIDE_NAMES = {0: "LEFT", 1: "RIGHT", 2: "EITHER", 3: "NONE"}
 INVALID = Validity.INVALID.value
 
 
-# A leg's speed has settled once it stays within ±SETTLE_BAND_MPS (2 kt) of its own mean for the
-# rest of the leg, and at least SETTLE_MIN_S of the leg are left: only that part is compared.
-SETTLE_BAND_MPS = 1.0
-SETTLE_MIN_S = 30.0
-# ... and neither gaining speed nor height: at 60 t, 36 kN of drag, 0.005 m/s² is 0.8 % of it
-# and 0.1 m/s of climb 1.4 %
-STEADY_ACCELERATION_MPS2 = 0.005
-STEADY_CLIMB_MPS = 0.1
 ALTITUDE_TOLERANCE_M = 40.0 * FT_TO_M      # the README's claim: held within 40 ft when steady
 # the steady part of a turn: |bank| within this of the turn's median |bank| (rolling in and
 # out excluded: the peaks of rudder and aileron come from there)
@@ -107,6 +101,7 @@ class MissionSummary:
     invalid_advisories: int = 0
     input_completeness: str = ""      # what the recording lost, in words
     diversion_last: Any = None        # the last diversion with options (None: none recorded)
+    diversion_leg: DiversionLeg | None = None     # the leg flown after a divert (None: none)
     track_latlon: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     recorder_lost: int = -1           # input samples the recorder counted lost (-1: not known)
     # time series for the plots (seconds on the summary's clock)
@@ -134,6 +129,7 @@ class MissionData:
     origin: list[Any] = field(default_factory=list)
     diversion: list[Any] = field(default_factory=list)
     position: list[Any] = field(default_factory=list)
+    diversion_start: list[Any] = field(default_factory=list)    # headers: when, and to where
 
 
 def analyse_mission(data: MissionData, bag_path: str | Path = "",
@@ -161,9 +157,13 @@ def analyse_mission(data: MissionData, bag_path: str | Path = "",
     roll = np.array([a.roll_rad for a in data.air])
     turning = np.abs(roll) > TURN_BANK_RAD
     first_turn = float(t_air[np.argmax(turning)]) if turning.any() else summary.duration_s
+    summary.diversion_leg = diversion_leg(data.air, data.eng, data.position, data.diversion,
+                                          data.diversion_start, clock.t0)
+    divert_s = summary.diversion_leg.divert_s if summary.diversion_leg else math.inf
     summary.windows = [_window_figures(w, data, clock, t_air) for w in
-                       _windows(summary, first_turn, endurance_window_s)]
-    summary.turns = _turns(data, clock, t_air, roll, turning)
+                       _windows(summary, first_turn, endurance_window_s, divert_s)]
+    # the turns of the mission; the divert's turn is the diversion leg's, not the turn advice's
+    summary.turns = [t for t in _turns(data, clock, t_air, roll, turning) if t.start_s < divert_s]
     planned = [d for d in data.diversion if d.options]
     summary.diversion_last = planned[-1] if planned else None
     summary.track_latlon = np.array([[p.latitude, p.longitude] for p in data.position
@@ -247,9 +247,11 @@ def _turn_criteria(summary: MissionSummary, data: MissionData, ts: _Clock) -> No
 
 
 def _windows(summary: MissionSummary, first_turn: float,
-             endurance_window_s: tuple[float, float] | None) -> list[Window]:
+             endurance_window_s: tuple[float, float] | None, divert_s: float = math.inf
+             ) -> list[Window]:
     """The endurance leg (the failure to before the first turn or the switch to range) and
-    the range leg (the switch to the end); each is compared over its settled part."""
+    the range leg (the switch to the end, or to a divert); each is compared over its settled
+    part."""
     if endurance_window_s is None and math.isfinite(summary.failure_s):
         end = min(first_turn, summary.range_switch_s) if math.isfinite(
             summary.range_switch_s) else first_turn
@@ -258,33 +260,9 @@ def _windows(summary: MissionSummary, first_turn: float,
     if endurance_window_s and endurance_window_s[1] > endurance_window_s[0]:
         windows.append(Window("endurance leg", *endurance_window_s))
     if math.isfinite(summary.range_switch_s):
-        windows.append(Window("range leg", summary.range_switch_s, summary.duration_s))
+        windows.append(Window("range leg", summary.range_switch_s,
+                              min(summary.duration_s, divert_s)))
     return windows
-
-
-def settled_from(t_s: np.ndarray, tas_mps: np.ndarray, altitude_m: np.ndarray | None = None,
-                 band_mps: float = SETTLE_BAND_MPS, min_s: float = SETTLE_MIN_S,
-                 step_s: float = 1.0) -> float:
-    """The earliest time from which the flight is steady to the end of the leg (at least
-    ``min_s`` of it): the speed within ±band of its mean, and neither gaining speed nor height
-    on average (``STEADY_ACCELERATION_MPS2``, ``STEADY_CLIMB_MPS``: the energy the model does
-    not see under about 2 % of the drag, or the burn comparison would charge it to the model).
-    NaN if never."""
-    if len(t_s) < 2:
-        return float("nan")
-    hi = np.maximum.accumulate(tas_mps[::-1])[::-1]
-    lo = np.minimum.accumulate(tas_mps[::-1])[::-1]
-    ok = (hi - lo <= 2.0 * band_mps) & (t_s[-1] - t_s >= min_s)
-    # candidate starts a step apart (a fit per sample would cost seconds on a long leg)
-    grid = np.searchsorted(t_s, np.arange(t_s[0], t_s[-1], step_s))
-    for i in grid[ok[grid]]:
-        rest = slice(i, None)
-        span = t_s[-1] - t_s[i]
-        accel = float(np.polyfit(t_s[rest] - t_s[i], tas_mps[rest], 1)[0])
-        climb = (altitude_m[-1] - altitude_m[i]) / span if altitude_m is not None else 0.0
-        if abs(accel) <= STEADY_ACCELERATION_MPS2 and abs(climb) <= STEADY_CLIMB_MPS:
-            return float(t_s[i])
-    return float("nan")
 
 
 def _held_altitude_m(data: MissionData, ts: _Clock) -> float:
@@ -456,6 +434,8 @@ def _events(s: MissionSummary) -> list[tuple[float, str]]:
     out += [(t.start_s, f"{t.side.lower()} turn") for t in s.turns]
     if math.isfinite(s.range_switch_s):
         out.append((s.range_switch_s, "objective: range"))
+    if s.diversion_leg is not None:
+        out.append((s.diversion_leg.divert_s, f"divert: {s.diversion_leg.icao}"))
     return out
 
 
@@ -513,6 +493,8 @@ def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
                      f"{t.altitude_change_m / FT_TO_M:+.0f} ft"))
     if s.turn_verdict:
         rows.append(("turn-side verdict", s.turn_verdict))
+    if s.diversion_leg is not None:
+        rows.append((f"diversion leg to {s.diversion_leg.icao}", s.diversion_leg.verdict()))
     return rows
 
 

@@ -43,6 +43,7 @@ def option_to_msg(o: DiversionOption) -> DiversionOptionMsg:
         initial_course_rad=o.initial_course_rad, time_s=o.time_s,
         fuel_at_arrival_kg=o.fuel_at_arrival_kg, reserve_margin_kg=o.reserve_margin_kg,
         headwind_mps=o.headwind_mps, cruise_pressure_altitude_m=o.cruise_pressure_altitude_m,
+        cruise_tas_mps=o.cruise_tas_mps, cruise_fuel_flow_kgps=o.cruise_fuel_flow_kgps,
         verdict=o.verdict, reason=o.reason)
 
 

@@ -34,7 +34,7 @@ TOPICS = {"/air_data": AirData, "/engine_state": EngineState,
           "/sim/control_surfaces": ControlSurfaces, "/advisor/speed": SpeedAdvisory,
           "/advisor/trim": TrimAdvisory, "/advisor/turn": TurnAdvisory,
           "/sim/scenario_origin": Header, "/advisor/diversion": Diversion,
-          "/position": NavSatFix}
+          "/position": NavSatFix, "/sim/diversion_start": Header}
 
 
 def load_mission(bag_path: str | Path, topics: dict[str, str] | None = None,
@@ -52,7 +52,7 @@ def load_mission(bag_path: str | Path, topics: dict[str, str] | None = None,
         speed, trim, turn = offline_advisories(get("/air_data"), get("/engine_state"))
     return MissionData(get("/air_data"), get("/engine_state"), get("/sim/control_surfaces"),
                        speed, trim, turn, get("/sim/scenario_origin"),
-                       get("/advisor/diversion"), get("/position"))
+                       get("/advisor/diversion"), get("/position"), get("/sim/diversion_start"))
 
 
 def offline_advisories(air: list, eng: list, period_s: float = 1.0,

@@ -16,6 +16,7 @@ class EventOutcome:
 
     set_objective: str | None = None      # ask the advisor for this objective
     follow_advisor: bool | None = None    # start or stop flying the advice
+    divert_bank_rad: float | None = None  # turn onto the best alternate's course at this bank
     end: bool = False                     # the scenario is over
 
 
@@ -38,6 +39,8 @@ def apply_event(event: Event, flight: SimulatedFlight, faults: FaultInjector) ->
         return EventOutcome(follow_advisor=value)
     elif kind == "set_objective":
         return EventOutcome(set_objective=value)
+    elif kind == "divert":
+        return EventOutcome(divert_bank_rad=value["bank_rad"])
     elif kind == "end":
         return EventOutcome(end=True)
     return EventOutcome()

@@ -238,15 +238,17 @@ class Jsbsim737:
         f["inertia/pointmass-weight-lbs[0]"] = payload_kg / LB_TO_KG
         # the temperature bias of JSBSim's standard atmosphere, in degrees Rankine (1.8 per K)
         f["atmosphere/delta-T"] = ic.isa_deviation_k * 1.8
+        # the position first: JSBSim's initial condition keeps the velocity's frame when the
+        # latitude is set, and a Mach set before it came out 3.5 % low at 34° S (0.4516 of 0.468)
+        if math.isfinite(ic.latitude_rad) and math.isfinite(ic.longitude_rad):
+            f["ic/lat-geod-deg"] = math.degrees(ic.latitude_rad)
+            f["ic/long-gc-deg"] = math.degrees(ic.longitude_rad)
         f["ic/h-sl-ft"] = ic.altitude_m / FT_TO_M
         if math.isfinite(ic.cas_mps):
             f["ic/vc-kts"] = ic.cas_mps / KT_TO_MPS
         else:
             f["ic/mach"] = ic.mach
         f["ic/psi-true-deg"] = math.degrees(ic.heading_rad)
-        if math.isfinite(ic.latitude_rad) and math.isfinite(ic.longitude_rad):
-            f["ic/lat-geod-deg"] = math.degrees(ic.latitude_rad)
-            f["ic/long-gc-deg"] = math.degrees(ic.longitude_rad)
         f["ic/gamma-deg"] = 0.0
         f["ic/phi-deg"] = 0.0
         f["ic/beta-deg"] = 0.0

@@ -13,7 +13,8 @@ Keys carry their unit; ``_ft``, ``_deg`` and ``_kt`` are converted to SI on load
 are written by people). ``isa_deviation_k`` is the day's temperature: JSBSim's atmosphere runs
 that far from ISA (default 0). Event kinds: fail_engine, restore_engine (left | right | index),
 set_objective (range | endurance), turn, set_speed (tas_mps or tas_kt), set_altitude (m or ft),
-follow_advisor (bool), inject_fault ({kind: nan_mach | dropout | stale_air_data | inf_mass |
+follow_advisor (bool), divert ({bank_deg}: turn onto the course to the advisor's best alternate at
+that bank, then follow it), inject_fault ({kind: nan_mach | dropout | stale_air_data | inf_mass |
 future_stamp | mass_below_empty | engine_contradiction, duration_s, engine (for
 engine_contradiction; default right)}), end.
 """
@@ -31,7 +32,7 @@ from oei_advisor.sim.jsbsim_model import InitialConditions
 from oei_advisor.units import FT_TO_M, KT_TO_MPS
 
 EVENT_KINDS = ("fail_engine", "restore_engine", "set_objective", "turn", "set_speed",
-               "set_altitude", "follow_advisor", "inject_fault", "end")
+               "set_altitude", "follow_advisor", "divert", "inject_fault", "end")
 # sensor faults the bridge can inject into what it publishes (the aircraft flies on)
 FAULT_KINDS = ("nan_mach", "dropout", "stale_air_data", "inf_mass", "engine_contradiction",
                "future_stamp", "mass_below_empty")
@@ -146,6 +147,15 @@ def _turn(value: Any, where: str) -> dict[str, float]:
     return turn
 
 
+def _divert(value: Any, where: str) -> dict[str, float]:
+    divert = _si(value, f"{where}.divert")
+    if set(divert) != {"bank_rad"}:
+        raise ScenarioError(f"{where}: divert needs bank_deg")
+    if not 0 < divert["bank_rad"] <= math.radians(35):
+        raise ScenarioError(f"{where}: divert bank must be within (0, 35] deg")
+    return divert
+
+
 def _single(value: Any, where: str, key: str, lo: float, hi: float, unit: str) -> float:
     got = _si(value, where)
     if set(got) != {key}:
@@ -186,6 +196,8 @@ def _event(raw: Any, i: int) -> Event:
             raise ScenarioError(f"{where}: set_objective must be range or endurance")
     elif kind == "turn":
         value = _turn(value, where)
+    elif kind == "divert":
+        value = _divert(value, where)
     elif kind == "set_speed":
         value = _single(value, f"{where}.set_speed", "tas_mps", *TAS_RANGE_MPS, " m/s")
     elif kind == "set_altitude":
