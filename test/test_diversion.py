@@ -186,27 +186,49 @@ def test_fuel_at_the_reserve_is_marginal_and_a_headwind_costs(advisor) -> None:
     assert head.fuel_at_arrival_kg < still.fuel_at_arrival_kg < tail.fuel_at_arrival_kg
 
 
-def test_the_cruise_fuel_agrees_with_a_fine_step_integration(advisor) -> None:
+@pytest.mark.parametrize("headwind_mps", [0.0, 15.0, -15.0])
+def test_the_cruise_fuel_agrees_with_a_fine_step_integration(advisor, headwind_mps) -> None:
     """At a level that holds and at the alternate's elevation (sea level, 50 t), so neither a
-    drift-down nor a descent: the plan's fuel to Brisbane against the model's fuel flow at the
-    best-range speed integrated in 1 km steps at the falling mass. The plan burns at the start
-    mass: within 3 % above, never 1 % below. (The reference is the model itself: this holds the
-    planner's leg arithmetic, a consistency check, not the physics.)"""
+    drift-down nor a descent: the plan's time and fuel to Brisbane, in still air, against 15 m/s
+    of headwind and with 15 m/s of tailwind along the track, against the flight integrated here
+    in 1 km steps of ground: the best-range speed for the fuel and the wind (one point
+    analysis, outside the planner's cache), held constant (the schedule's constant speed), each
+    step's time the step over TAS less the headwind, its fuel the model's level-flight fuel
+    flow at that speed and the falling mass. The plan burns at the start mass: within 3 %
+    above, never 1 % below; its time within 0.5 %. (The reference is the model itself: this
+    holds the planner's leg arithmetic, a consistency check, not the physics.)"""
+    from oei_advisor.aircraft.loader import usable_fuel_kg
+    from oei_advisor.perf.atmosphere import isa
     from oei_advisor.perf.point import analyse_point
 
     (bn,) = load_alternates(["YBBN"])
-    ac = Aircraft(-33.0, 152.5, bn.elevation_m, 50_000.0, 9_000.0, EngineOut.RIGHT)
+    lat, lon = -33.0, 152.5
+    _, course = vincenty_inverse(lat, lon, bn.latitude_deg, bn.longitude_deg)
+    # the air moving against the course at headwind_mps (ENU, where the air moves to)
+    east, north = -headwind_mps * math.sin(course), -headwind_mps * math.cos(course)
+    ac = Aircraft(lat, lon, bn.elevation_m, 50_000.0, 9_000.0, EngineOut.RIGHT,
+                  wind_east_mps=east, wind_north_mps=north)
     o = plan_one(advisor.cache, advisor.config, ac, bn, RESERVE_KG)
+    assert o.headwind_mps == pytest.approx(headwind_mps, abs=1e-6)
     model = advisor.model
-    mass, burned, step = ac.gross_mass_kg, 0.0, 1000.0
+    usable = usable_fuel_kg(model.aircraft.mass, ac.fuel_mass_kg, 0.0)
+    best = analyse_point(model, bn.elevation_m, ac.gross_mass_kg, EngineOut.RIGHT,
+                         usable_fuel_kg=usable, headwind_mps=headwind_mps,
+                         bank_toward_live_engine_rad=advisor.config.bank_toward_live_engine_rad
+                         ).best_range
+    assert o.cruise_tas_mps == pytest.approx(best.tas_mps, rel=2e-3)
+    mach = best.tas_mps / float(isa(bn.elevation_m).speed_of_sound_mps)
+    mass, burned, time_s, step = ac.gross_mass_kg, 0.0, 0.0, 1000.0
     for _ in range(int(o.distance_m // step)):
-        best = analyse_point(model, bn.elevation_m, mass, EngineOut.RIGHT,
-                             usable_fuel_kg=0.0).best_range
-        fuel = best.fuel_flow_kgps * step / best.tas_mps
-        burned += fuel
-        mass -= fuel
+        flow = float(model.level_flight(mach, bn.elevation_m, mass, EngineOut.RIGHT
+                                        ).fuel_flow_kgps)
+        dt = step / (best.tas_mps - headwind_mps)
+        burned += flow * dt
+        mass -= flow * dt
+        time_s += dt
     trip = ac.fuel_mass_kg - o.fuel_at_arrival_kg
     assert burned * 0.99 < trip < burned * 1.03
+    assert o.time_s == pytest.approx(time_s, rel=0.005)
 
 
 def test_the_shipped_alternates_file_loads() -> None:
