@@ -3,6 +3,7 @@ bag, the report), under a minute of wall time, asserting on its summary."""
 
 from __future__ import annotations
 
+import functools
 import math
 import subprocess
 import sys
@@ -32,8 +33,14 @@ def demo_out(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+@functools.cache
+def _summary(demo_out: Path):
+    """The bag's summary, analysed once for the module's tests (each reads it, none alters it)."""
+    return analyse(demo_out / "mission_bag")
+
+
 def test_engine_out_detected_within_1_s(demo_out: Path) -> None:
-    s = analyse(demo_out / "mission_bag")
+    s = _summary(demo_out)
     # the shutdown is at 20 s on the scenario's clock (issue 13: not from the first sample the
     # recorder happened to catch, which moved it by a second from run to run)
     assert s.clock == "scenario"
@@ -54,7 +61,7 @@ def test_shutdown_gives_no_invalid_advisory(demo_out: Path) -> None:
 
     from oei_advisor.bag.reader import read_bag
 
-    s = analyse(demo_out / "mission_bag")
+    s = _summary(demo_out)
     bag = read_bag(demo_out / "mission_bag")
     speeds = [deserialize_message(m.data, SpeedAdvisory)
               for m in bag.topic_messages("/advisor/speed")]
@@ -78,13 +85,13 @@ def test_shutdown_gives_no_invalid_advisory(demo_out: Path) -> None:
 def test_range_leg_acceleration_does_not_move_the_perf_factor(demo_out: Path) -> None:
     """Issue 10: the old steadiness test let a full-thrust acceleration drive the factor to its
     1.6 clamp. After the switch to range the factor moves by at most 0.02."""
-    s = analyse(demo_out / "mission_bag")
+    s = _summary(demo_out)
     assert math.isfinite(s.range_switch_s)
     assert s.perf_factor_range_leg_change <= 0.02
 
 
 def test_turn_side_and_speed_converged(demo_out: Path) -> None:
-    s = analyse(demo_out / "mission_bag")
+    s = _summary(demo_out)
     assert s.advised_turn_side == "RIGHT"     # toward the dead engine (issue 22)
     leg = s.windows[0]
     assert leg.name == "endurance leg" and leg.settled
@@ -110,7 +117,7 @@ def _t(stamp) -> float:
 def test_summary_agrees_with_an_independent_analysis_of_its_bag(demo_out: Path) -> None:
     """Issue 13: every figure the summary prints about the legs and turns, recomputed from the
     bag with another reader (rosbags) and plain numpy."""
-    s = analyse(demo_out / "mission_bag")
+    s = _summary(demo_out)
     with AnyReader([demo_out / "mission_bag"]) as reader:
         by_topic: dict[str, list] = {}
         for conn, _, raw in reader.messages():
@@ -186,6 +193,32 @@ def test_the_demo_says_whether_it_kept_up(demo_out: Path) -> None:
         pace_line(12.0, 12.0, 1411)
     first = (demo_out / "stdout.txt").read_text().splitlines()
     line = next(x for x in first if x.startswith(("kept up", "FELL BEHIND")))
-    s = analyse(demo_out / "mission_bag")
+    s = _summary(demo_out)
     if line.startswith("kept up"):
         assert s.recorder_lost == 0 and "no input lost" in line
+
+
+def test_the_summary_counts_an_invalid_advisory_in_flight_apart_from_the_start(demo_out: Path
+                                                                               ) -> None:
+    """The summary's INVALID count: those before the first usable advisory (the advisor waiting
+    for its first inputs) apart, and one planted mid-flight counted. Expected: the bag's own
+    advisories, counted here."""
+    import copy
+    from dataclasses import replace
+
+    from oei_advisor.report.mission_report import analyse_mission, summary_rows
+    from oei_advisor.ros.mission_loader import load_mission
+
+    data = load_mission(demo_out / "mission_bag")
+    first = next(i for i, m in enumerate(data.spd) if m.status.validity != m.status.INVALID)
+    after = sum(1 for m in data.spd[first:] if m.status.validity == m.status.INVALID)
+    s = analyse_mission(data, demo_out / "mission_bag")
+    assert (s.invalid_at_start, s.invalid_advisories) == (first, after)
+    assert dict(summary_rows(s))["invalid advisories"].startswith(
+        f"{after} after the first usable one")
+    planted = copy.deepcopy(data.spd)
+    mid = next(i for i in range(len(planted) // 2, len(planted))
+               if planted[i].status.validity != planted[i].status.INVALID)
+    planted[mid].status.validity = planted[mid].status.INVALID
+    s = analyse_mission(replace(data, spd=planted), demo_out / "mission_bag")
+    assert s.invalid_advisories == after + 1 and s.invalid_at_start == first

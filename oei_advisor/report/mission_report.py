@@ -98,7 +98,9 @@ class MissionSummary:
     turns: list[TurnRecord] = field(default_factory=list)
     turn_verdict: str = ""
     perf_factor_final: float = float("nan")
-    invalid_advisories: int = 0
+    invalid_advisories: int = 0       # speed advisories INVALID after the first usable one
+    invalid_at_start: int = 0         # ... before it (the advisor waiting for its first inputs)
+    invalid_at_start_reason: str = ""
     input_completeness: str = ""      # what the recording lost, in words
     diversion_last: Any = None        # the last diversion with options (None: none recorded)
     diversion_leg: DiversionLeg | None = None     # the leg flown after a divert (None: none)
@@ -221,7 +223,11 @@ def _advisory_figures(summary: MissionSummary, data: MissionData) -> None:
         summary.advised_turn_reason = next(
             t.reason for t in reversed(usable)
             if SIDE_NAMES[t.preferred_side] == summary.advised_turn_side)
-    summary.invalid_advisories = sum(1 for s in data.spd if s.status.validity == INVALID)
+    first = next((i for i, s in enumerate(data.spd) if s.status.validity != INVALID),
+                 len(data.spd))
+    summary.invalid_at_start = first
+    summary.invalid_at_start_reason = data.spd[first - 1].status.reason if first else ""
+    summary.invalid_advisories = sum(1 for s in data.spd[first:] if s.status.validity == INVALID)
     summary.perf_factor_final = data.spd[-1].perf_factor if data.spd else float("nan")
 
 
@@ -451,7 +457,7 @@ def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
             ("advised turn side", s.advised_turn_side or "—"),
             ("turn advice per side", s.advised_turn_criteria or "—"),
             ("perf factor at the end", f"{s.perf_factor_final:.3f}"),
-            ("invalid advisories", str(s.invalid_advisories))]
+            ("invalid advisories", _invalid_text(s))]
     for w in s.windows:
         p = w.name
         if not w.settled:
@@ -496,6 +502,15 @@ def summary_rows(s: MissionSummary) -> list[tuple[str, str]]:
     if s.diversion_leg is not None:
         rows.append((f"diversion leg to {s.diversion_leg.icao}", s.diversion_leg.verdict()))
     return rows
+
+
+def _invalid_text(s: MissionSummary) -> str:
+    """The INVALID speed advisories once the advice had begun, and apart those before it."""
+    text = f"{s.invalid_advisories} after the first usable one"
+    if s.invalid_at_start:
+        text += (f" ({s.invalid_at_start} before it, the last: "
+                 f"{s.invalid_at_start_reason or 'no reason given'})")
+    return text
 
 
 def _pct(a: float, b: float) -> str:
