@@ -174,3 +174,28 @@ def test_the_sim_flies_the_divert_and_the_plan_holds_on_the_leg(divert_bag: Path
     assert rows["diversion leg to YSSY"].endswith("AGREE (within 3 %)")
     # the divert's turn is the leg's, not the turn advice's: no turn verdict from it
     assert s.turns == [] and s.turn_verdict == ""
+
+
+def test_the_demo_panel_names_the_alternate_it_diverts_to():
+    """The live panel: the ranked list, then the alternate the flight diverts to with the
+    plan's distance, time and course for it (figures planted here, read back in the text)."""
+    from rich.console import Console
+
+    from oei_advisor.cli.demo import panel
+
+    option = Msg(icao="YWLM", time_s=26.0 * 60, verdict=0, distance_m=131 * 1852.0,
+                 initial_course_rad=math.radians(297.0))
+    other = Msg(icao="YSSY", time_s=30.0 * 60, verdict=0, distance_m=148 * 1852.0,
+                initial_course_rad=math.radians(266.0))
+    latest = {"advisor/diversion": Msg(options=[option, other], status=Msg(reason="")),
+              "sim/diversion_start": Msg(frame_id="YWLM", stamp=_stamp(1600.0))}
+    console = Console(width=160, record=True, color_system=None)
+    console.print(panel(latest, [], 2100.0))
+    text = console.export_text()
+    assert "YWLM 26 min REACHABLE  YSSY 30 min REACHABLE" in text
+    row = next(line for line in text.splitlines() if "diverting to" in line)
+    assert "YWLM (131 nm, 26 min, course 297°)" in row
+    latest.pop("sim/diversion_start")
+    console = Console(width=160, record=True, color_system=None)
+    console.print(panel(latest, [], 2100.0))
+    assert "diverting to" not in console.export_text()

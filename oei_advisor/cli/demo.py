@@ -26,10 +26,11 @@ from oei_advisor_msgs.msg import (
 )
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Header
 
 from oei_advisor.cli.mission import MissionError, run_mission
 from oei_advisor.sim.scenario import ScenarioError, load_scenario
-from oei_advisor.units import FT_TO_M, KT_TO_MPS
+from oei_advisor.units import FT_TO_M, KT_TO_MPS, NM_TO_M
 
 KT = KT_TO_MPS
 FT = FT_TO_M
@@ -68,7 +69,8 @@ class Monitor:
                                 ("advisor/speed", SpeedAdvisory, latched),
                                 ("advisor/trim", TrimAdvisory, latched),
                                 ("advisor/turn", TurnAdvisory, latched),
-                                ("advisor/diversion", Diversion, latched)):
+                                ("advisor/diversion", Diversion, latched),
+                                ("sim/diversion_start", Header, latched)):
             self.node.create_subscription(cls, topic, lambda m, t=topic: self.latest.__setitem__(
                 t, m), qos)
 
@@ -146,7 +148,7 @@ def panel(latest: dict, sim_t0: list[float], duration_s: float, rtf: tuple[float
                   f"{math.degrees(p.aileron_rad):+.2f}° / {math.degrees(p.bank_rad):+.2f}°")
     if turn is not None:
         t.add_row("turn side", SIDES.get(turn.preferred_side, "?"), "why", turn.reason[:60])
-    _diversion_row(t, latest.get("advisor/diversion"))
+    _diversion_row(t, latest.get("advisor/diversion"), latest.get("sim/diversion_start"))
     bar = ProgressBar(total=duration_s, completed=min(elapsed, duration_s), width=60)
     achieved, asked = rtf
     pace = f" — {achieved:.1f}x of {asked:g}x" if math.isfinite(achieved) else ""
@@ -156,12 +158,18 @@ def panel(latest: dict, sim_t0: list[float], duration_s: float, rtf: tuple[float
                  border_style="red" if behind else "blue")
 
 
-def _diversion_row(t, div) -> None:
-    """The ranked alternates, or why there is no plan."""
+def _diversion_row(t, div, diverting=None) -> None:
+    """The ranked alternates, or why there is no plan; the one the flight diverts to."""
     if div is not None:
         t.add_row("diversion", "  ".join(
             f"{o.icao} {o.time_s / 60:.0f} min {VERDICTS.get(o.verdict, '?')}"
             for o in div.options[:4]) or (div.status.reason or "—")[:90], "", "")
+    if diverting is not None:
+        to = next((o for o in (div.options if div is not None else []) if o.icao ==
+                   diverting.frame_id), None)
+        t.add_row("diverting to", diverting.frame_id + (
+            f" ({to.distance_m / NM_TO_M:.0f} nm, {to.time_s / 60:.0f} min, course "
+            f"{math.degrees(to.initial_course_rad):.0f}°)" if to is not None else ""), "", "")
 
 
 KEEP_UP_FRACTION = 0.9      # below 90 % of the asked rate the demo says it fell behind
