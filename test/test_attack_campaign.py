@@ -1,7 +1,9 @@
 """The attack campaign (tools/attack_advisor.py) briefly, against one live managed node over
 loopback DDS: a service storm (60 what-if requests, 40 at once then 16 in flight, three with
 10^6 engine entries), a raw-bytes flood (300 payloads that are not samples) and a lifecycle
-storm (60 transitions by id and label from whatever state). `make bench` runs it at full size.
+storm (250 transitions by id and label from whatever state, as `make bench`: the node's two
+warnings per refusal once filled the tool's unread stderr pipe, and the node hung in write(2)
+mid-storm). `make bench` runs the storms at full size.
 
 Before the what-if work had a thread of its own, one patrol plan at a new altitude held the
 live advice for 0.12-1.0 s and a storm left gaps of 2.9 s; an invalid transition killed the
@@ -26,7 +28,7 @@ pytestmark = pytest.mark.dds
 @pytest.fixture(scope="module")
 def campaign() -> dict:
     proc = subprocess.run([sys.executable, str(ROOT / "tools" / "attack_advisor.py"), "--json",
-                           "--requests", "60", "--garbage", "300", "--transitions", "60",
+                           "--requests", "60", "--garbage", "300", "--transitions", "250",
                            "--hang-s", "90"],
                           capture_output=True, text=True, timeout=400)
     out = proc.stdout
@@ -56,7 +58,7 @@ def test_garbage_on_the_inputs_is_never_used(campaign) -> None:
 
 def test_every_lifecycle_answer_is_the_state_machines(campaign) -> None:
     life = campaign["lifecycle_storm"]
-    assert life["transitions"] >= 60 and life["node_alive"], life
+    assert life["transitions"] >= 250 and life["node_alive"], life
     assert life["accepted"] > 0 and life["refused"] > 0, life
     assert life["disagreements"] == 0, life["disagreement_examples"]
     assert campaign["valid_at_the_end"] and campaign["node_exit_code"] == 0, \
@@ -87,3 +89,24 @@ def test_each_verdict_turns_red_on_a_planted_fault(campaign, phase, judge, fault
     assert getattr(attack_advisor, judge)(figures) == "PASS"
     figures.update(fault)
     assert getattr(attack_advisor, judge)(figures) == "FAIL"
+
+
+def test_a_campaign_stopped_by_an_error_still_reports_and_fails(monkeypatch) -> None:
+    """A request the node never answers ends the campaign: the figures so far, the error and
+    the node's state in the report, the verdict FAIL (it was a traceback and no report: `make
+    bench attack` then failed on the missing JSON, saying nothing of the node). Planted: the
+    first step raises as an unanswered service call does."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        import attack_advisor
+    finally:
+        sys.path.pop(0)
+
+    def unanswered(c) -> None:
+        raise RuntimeError("/oei_advisor/change_state did not answer in 30 s")
+
+    monkeypatch.setattr(attack_advisor, "bring_to_active", unanswered)
+    r = attack_advisor.run(requests=1, garbage=1, transitions=1, seed=1, hang_s=5.0)
+    assert r["error"] == "/oei_advisor/change_state did not answer in 30 s"
+    assert r["node_alive_at_the_error"] is True and r["verdict"] == "FAIL"
+    assert "service_storm" not in r and isinstance(r["node_stderr_tail"], str)

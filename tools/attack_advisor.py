@@ -33,8 +33,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import rclpy
-from fuzz_advisor import LATCHED, SENSOR, valid_pair  # sets the loopback env for rclpy.init
+from advisor_probe import AdvisorProbe, AdvisorProcess  # sets the loopback env for rclpy
+from fuzz_advisor import valid_pair
 from lifecycle_msgs.msg import State, Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 from oei_advisor_msgs.msg import AdvisoryStatus, AirData, EngineState, SpeedAdvisory
@@ -69,22 +69,12 @@ LABELS = {"configure": _T.TRANSITION_CONFIGURE, "activate": _T.TRANSITION_ACTIVA
           "deactivate": _T.TRANSITION_DEACTIVATE, "cleanup": _T.TRANSITION_CLEANUP}
 
 
-class Campaign:
-    """One client node with the inputs' publishers, the advisory subscription and the four
-    service clients; the stamps of every valid round it sent."""
+class Campaign(AdvisorProbe):
+    """The probe with the four service clients; the stamps of every valid round it sent."""
 
     def __init__(self, seed: int) -> None:
+        super().__init__("advisor_attack", spin_step_s=0.005)
         self.rng = random.Random(seed)
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node("advisor_attack", context=self.context)
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.pub_air = self.node.create_publisher(AirData, "air_data", SENSOR)
-        self.pub_eng = self.node.create_publisher(EngineState, "engine_state", SENSOR)
-        self.speed: list[SpeedAdvisory] = []
-        self.node.create_subscription(SpeedAdvisory, "advisor/speed", self.speed.append,
-                                      LATCHED)
         self.patrol = self.node.create_client(PlanPatrol, "advisor/plan_patrol",
                                               qos_profile=SERVICE_QOS)
         self.evaluate = self.node.create_client(EvaluateCondition, "advisor/evaluate",
@@ -94,14 +84,6 @@ class Campaign:
         self.valid_stamps: set[int] = set()
         self.last_feed = 0.0
         self.last_stamp = 0.0
-
-    def spin_until(self, predicate, timeout_s: float) -> bool:
-        end = time.monotonic() + timeout_s
-        while time.monotonic() < end:
-            if predicate():
-                return True
-            self.executor.spin_once(timeout_sec=0.005)
-        return predicate()
 
     def call(self, client, request, timeout_s: float = 30.0):
         if not self.spin_until(client.service_is_ready, timeout_s):
@@ -143,11 +125,6 @@ class Campaign:
 
     def state(self) -> int:
         return self.call(self.get, GetState.Request()).current_state.id
-
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
 
 
 def _patrol(i: int) -> PlanPatrol.Request:
@@ -321,13 +298,10 @@ def bring_to_active(c: Campaign) -> None:
         raise RuntimeError("the node could not be brought to active")
 
 
-def start_node():
-    import subprocess
-    exe = Path(sys.executable).parent / "oei-advisor-node"
-    return subprocess.Popen([str(exe), "--lifecycle", "--ros-args",
-                             "-p", "advisory_rate_hz:=10.0", "-p", "publish_on_input:=false",
-                             "-p", "perf_factor_mode:=fixed", "-p", "perf_factor_value:=1.0"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+def start_node() -> AdvisorProcess:
+    return AdvisorProcess("--lifecycle", "--ros-args", "-p", "advisory_rate_hz:=10.0",
+                          "-p", "publish_on_input:=false", "-p", "perf_factor_mode:=fixed",
+                          "-p", "perf_factor_value:=1.0")
 
 
 def run(requests: int, garbage: int, transitions: int, seed: int, hang_s: float) -> dict:
@@ -343,6 +317,10 @@ def run(requests: int, garbage: int, transitions: int, seed: int, hang_s: float)
         result["lifecycle_storm"] = lifecycle_storm(c, transitions, proc)
         bring_to_active(c)
         result["valid_at_the_end"] = c.spin_until(c.live_valid, 30.0)
+    except RuntimeError as exc:         # a request unanswered, a node that never came up
+        # the campaign's finding, not the tool's end: said in the figures, the verdict FAIL
+        result["error"] = str(exc)
+        result["node_alive_at_the_error"] = proc.poll() is None
     finally:
         c.close()
         if proc.poll() is None:
@@ -353,7 +331,7 @@ def run(requests: int, garbage: int, transitions: int, seed: int, hang_s: float)
                 proc.kill()
                 proc.wait()
         result["node_exit_code"] = proc.returncode
-        result["node_stderr_tail"] = (proc.stderr.read() if proc.stderr else "")[-1500:]
+        result["node_stderr_tail"] = proc.stderr_tail()
     phases = ("service_storm", "raw_flood", "lifecycle_storm")
     result["verdict"] = "PASS" if (all(result.get(p, {}).get("verdict") == "PASS"
                                        for p in phases) and result.get("valid_at_the_end")
@@ -380,6 +358,9 @@ def main(argv: list[str] | None = None) -> int:
         for phase in ("service_storm", "raw_flood", "lifecycle_storm"):
             figures = {k: v for k, v in r.get(phase, {}).items() if k != "verdict"}
             print(f"{phase}: {r.get(phase, {}).get('verdict', 'not run')} {figures}")
+    if "error" in r:
+        alive = "alive" if r["node_alive_at_the_error"] else "gone"
+        print(f"stopped: {r['error']} (the node {alive} then)")
     print("verdict: " + r["verdict"])
     return 0 if r["verdict"] == "PASS" else 1
 

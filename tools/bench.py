@@ -509,10 +509,18 @@ def bench_attack() -> None:
     payloads, 250 lifecycle transitions, against one managed node."""
     import json
 
-    out = subprocess.run([sys.executable, str(ROOT / "tools" / "attack_advisor.py"), "--json",
-                          "--requests", "400", "--garbage", "10000", "--transitions", "250"],
-                         capture_output=True, text=True, timeout=3600).stdout
-    r = json.loads(out[:out.rindex("}") + 1])
+    proc = subprocess.run([sys.executable, str(ROOT / "tools" / "attack_advisor.py"), "--json",
+                           "--requests", "400", "--garbage", "10000", "--transitions", "250"],
+                          capture_output=True, text=True, timeout=3600)
+    if "}" not in proc.stdout:
+        raise RuntimeError(f"attack_advisor.py gave no report (exit {proc.returncode}): "
+                           f"{proc.stderr[-1500:]}")
+    r = json.loads(proc.stdout[:proc.stdout.rindex("}") + 1])
+    if "error" in r:
+        report("attack campaign against a live managed node",
+               f"FAIL: stopped by {r['error']} (the node "
+               f"{'alive' if r['node_alive_at_the_error'] else 'gone'})")
+        return
     s, f, lc = r["service_storm"], r["raw_flood"], r["lifecycle_storm"]
     report("attack campaign against a live managed node",
            f"{r['verdict']}: storm {s['answered']}/{s['requests']} answered, largest live gap "

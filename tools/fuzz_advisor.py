@@ -29,7 +29,6 @@ import argparse
 import contextlib
 import json
 import math
-import os
 import random
 import signal
 import subprocess
@@ -38,27 +37,17 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-_PROFILE = str(Path(__file__).resolve().parents[1] / "config" / "fastdds_loopback.xml")
-os.environ.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", _PROFILE)
-os.environ.setdefault("FASTDDS_DEFAULT_PROFILES_FILE", _PROFILE)
-
-import rclpy  # noqa: E402
-from oei_advisor_msgs.msg import (  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from advisor_probe import AdvisorProbe, AdvisorProcess  # sets the loopback env for rclpy
+from oei_advisor_msgs.msg import (
     AdvisoryStatus,
     AirData,
     EngineState,
     EngineStatus,
-    SpeedAdvisory,
 )
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 
 RECOVERY_LIMIT_S = 1.0
 ROUND_TIMEOUT_S = 2.0
-SENSOR = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE,
-                    durability=DurabilityPolicy.VOLATILE)
-LATCHED = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def _set_stamp(msg, t: float) -> None:
@@ -170,19 +159,11 @@ MUTATORS: list[Callable[[AirData, EngineState], str]] = [
 ]
 
 
-class Fuzzer:
+class Fuzzer(AdvisorProbe):
     def __init__(self, seed: int) -> None:
+        super().__init__("advisor_fuzzer")
         self.rng = random.Random(seed)
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node("advisor_fuzzer", context=self.context)
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.pub_air = self.node.create_publisher(AirData, "air_data", SENSOR)
-        self.pub_eng = self.node.create_publisher(EngineState, "engine_state", SENSOR)
-        self.received: list[SpeedAdvisory] = []
-        self.node.create_subscription(SpeedAdvisory, "advisor/speed", self.received.append,
-                                      LATCHED)
+        self.received = self.speed
         self.last_stamp = 0.0
         self.round_of: dict[int, tuple[int, bool]] = {}   # stamp (µs) -> (round, malformed)
         self.rounds = 0
@@ -206,14 +187,6 @@ class Fuzzer:
         t = max(time.time(), t)
         self.last_stamp = t
         return t
-
-    def spin_until(self, predicate: Callable[[], bool], timeout_s: float) -> bool:
-        end = time.monotonic() + timeout_s
-        while time.monotonic() < end:
-            if predicate():
-                return True
-            self.executor.spin_once(timeout_sec=0.002)
-        return predicate()
 
     @staticmethod
     def _key(msg) -> int | None:
@@ -283,16 +256,8 @@ class Fuzzer:
                 return
         self.unrecovered += 1
 
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
-
-
-def start_node() -> subprocess.Popen:
-    exe = Path(sys.executable).parent / "oei-advisor-node"
-    return subprocess.Popen([str(exe), "--ros-args", "-p", "publish_on_input:=true"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+def start_node() -> AdvisorProcess:
+    return AdvisorProcess("--ros-args", "-p", "publish_on_input:=true")
 
 
 def run(malformed_target: int, seed: int, max_seconds: float,
