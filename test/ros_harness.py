@@ -6,6 +6,7 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -46,7 +47,25 @@ class Harness:
         rclpy.shutdown(context=self.context)
 
 
-def start_process(script: str, *args: str, stdout=subprocess.PIPE) -> subprocess.Popen:
+class ScriptProcess(subprocess.Popen):
+    """One of our console scripts as a process, its output (stdout and stderr) into a
+    temporary file. Not a pipe: one the test does not read holds 64 KB, and the process then
+    blocks on its next line (a node refusing 300 transitions, two warnings each, hung inside
+    change_state; tools/advisor_probe.py found it first)."""
+
+    def __init__(self, cmd: list[str]) -> None:
+        self.log = tempfile.TemporaryFile(mode="w+")  # noqa: SIM115 (lives with the process)
+        super().__init__(cmd, stdout=self.log, stderr=subprocess.STDOUT, text=True,
+                         env=dict(os.environ))
+
+    def output(self) -> str:
+        """Everything the process has written so far."""
+        self.log.flush()
+        self.log.seek(0)
+        return self.log.read()
+
+
+def start_process(script: str, *args: str) -> ScriptProcess:
     """Start one of our console scripts (env inherited from conftest). Arguments up to the
     first ``-p`` go to the program; from there on they are ROS arguments."""
     cmd = [str(VENV_BIN / script)]
@@ -58,8 +77,7 @@ def start_process(script: str, *args: str, stdout=subprocess.PIPE) -> subprocess
     cmd += plain
     if ros:
         cmd += ["--ros-args", *ros]
-    return subprocess.Popen(cmd, stdout=stdout, stderr=subprocess.STDOUT, text=True,
-                            env=dict(os.environ))
+    return ScriptProcess(cmd)
 
 
 def stop_process(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout_s: float = 10.0

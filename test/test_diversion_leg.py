@@ -35,28 +35,42 @@ def _option(icao: str, course_deg: float, verdict: int = 0) -> PlannedOption:
 
 
 # -- the steering -----------------------------------------------------------------------------
+BANK = math.radians(20.0)
+
+
 def test_the_divert_takes_the_best_reachable_alternate_and_then_keeps_to_it():
     s = DiversionSteering()
-    assert s.start() == "" and "no diversion plan" in s.why_not()
     # ranked by time: the first is NOT REACHABLE (an alternate's own minimum fuel), skip it
     s.on_plan(True, "", [_option("YSSY", 270.0, verdict=2), _option("YWLM", 297.0),
                          _option("YSCB", 248.0)])
-    assert s.start() == "YWLM" and math.degrees(s.course_rad) == pytest.approx(297.0)
+    assert s.request(BANK) == "YWLM" and math.degrees(s.course_rad) == pytest.approx(297.0)
+    assert s.active and not s.waiting and s.bank_rad == BANK
     # later plans: another alternate ranked first, the chosen one's course moves a little
-    s.on_plan(True, "", [_option("YSCB", 249.0), _option("YWLM", 296.5)])
+    assert not s.on_plan(True, "", [_option("YSCB", 249.0), _option("YWLM", 296.5)])
     assert s.icao == "YWLM" and math.degrees(s.course_rad) == pytest.approx(296.5)
     # a plan without it (or INVALID) keeps the last course rather than steering nowhere
     s.on_plan(True, "", [_option("YSCB", 250.0)])
     s.on_plan(False, "position jumped", [])
     assert math.degrees(s.course_rad) == pytest.approx(296.5)
+    assert s.request(BANK) == "YWLM"                 # a second divert event changes nothing
 
 
-def test_no_divert_on_an_invalid_or_unreachable_plan_and_it_says_why():
+def test_a_divert_waits_for_a_usable_plan_and_says_why():
+    """At 10x sim time on a loaded machine the plan at the event can be INVALID for a moment
+    (the position 1.08 s old against a 1 s timeout, in a CI run): the divert waits and the
+    first usable plan begins it."""
     s = DiversionSteering()
-    s.on_plan(False, "no fix", [])
-    assert s.start() == "" and "INVALID: no fix" in s.why_not()
-    s.on_plan(True, "", [_option("YSSY", 270.0, verdict=2)])
-    assert s.start() == "" and "reachable" in s.why_not() and not s.active
+    assert s.request(BANK) == "" and "no diversion plan" in s.why_not() and s.waiting
+    assert not s.on_plan(False, "position is stale", [])
+    assert "INVALID: position is stale" in s.why_not() and s.waiting
+    assert not s.on_plan(True, "", [_option("YSSY", 270.0, verdict=2)])
+    assert "reachable" in s.why_not() and s.waiting and not s.active
+    assert s.on_plan(True, "", [_option("YSSY", 270.0)])          # begins it
+    assert s.icao == "YSSY" and s.active and not s.waiting
+    assert not s.on_plan(True, "", [_option("YSSY", 270.5)])      # once
+    # no divert asked: a plan begins nothing
+    idle = DiversionSteering()
+    assert not idle.on_plan(True, "", [_option("YSSY", 270.0)]) and not idle.active
 
 
 @pytest.mark.parametrize("value, message", [
@@ -163,7 +177,9 @@ def test_the_sim_flies_the_divert_and_the_plan_holds_on_the_leg(divert_bag: Path
     # 100 km east of Sydney the nearest alternate is Sydney: 54 nm, against 72 nm to YWLM,
     # 105 to YSNW and 172 to YSCB (airportsdata's positions, pyproj's WGS-84 geodesic)
     assert leg.icao == "YSSY"
-    assert leg.divert_s == pytest.approx(20.0, abs=0.1)
+    # at the event (20 s), or with the first usable plan after it (a plan made INVALID for a
+    # moment by a loaded machine at 10x: the divert waits; the plans come at 1 Hz)
+    assert 20.0 - 0.05 <= leg.divert_s <= 40.0, leg.divert_s
     # the aircraft flew toward it: the track within 2° of the plan's course, a leg of 60 s+
     course_error = math.degrees(abs((leg.flown_course_rad - leg.planned_course_rad + math.pi)
                                     % (2 * math.pi) - math.pi))

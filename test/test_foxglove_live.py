@@ -170,7 +170,7 @@ def test_a_websocket_client_decodes_a_live_advisory():
             print(f"FAILED AT {outcome}; {len(seen)} advisories seen by the test's node; "
                   f"server ops: {ops[-12:]}")
             for (name, proc), code in zip(procs, codes, strict=True):
-                out = proc.stdout.read() if proc.stdout else ""
+                out = proc.output()
                 print(f"--- {name} (exit {code}):\n{out[-4000:]}")
         assert codes == [0] * len(codes)
 

@@ -167,3 +167,24 @@ def test_every_invalid_transition_is_refused_and_the_node_lives():
     finally:
         h.close()
         assert stop_process(proc) == 0
+
+
+def test_a_node_that_logs_more_than_a_pipe_holds_is_not_blocked_by_the_harness():
+    """300 refused transitions, two warnings each (about 120 KB of log): every one answered.
+    With the harness's old unread stdout pipe (64 KB) the node blocked in write(2) inside
+    change_state after about 160 of them and the next call timed out."""
+    proc = start_process("oei-advisor-node", "--lifecycle", "-p", "advisory_rate_hz:=10.0")
+    h = Harness("lifecycle_log_flood")
+    try:
+        client = h.node.create_client(ChangeState, "/oei_advisor/change_state")
+        assert h.spin_until(client.service_is_ready, 30.0)
+        for i in range(300):            # cleanup and activate, from unconfigured: refused
+            future = client.call_async(ChangeState.Request(
+                transition=Transition(id=TRANSITIONS[i % 2 + 1])))
+            assert h.spin_until(future.done, 30.0), f"request {i} not answered in 30 s"
+            assert not future.result().success
+        assert _state(h, "oei_advisor") == State.PRIMARY_STATE_UNCONFIGURED
+        assert proc.output().count("refused") >= 300
+    finally:
+        h.close()
+        assert stop_process(proc) == 0

@@ -170,7 +170,7 @@ def test_a_recorder_stopped_mid_burst_closes_its_bag_without_a_traceback(tmp_pat
                 code = proc.wait(timeout=60)       # a bound only a hang reaches
             finally:
                 stop_process(proc)
-            out = proc.stdout.read() if proc.stdout else ""
+            out = proc.output()
             assert code == 0 and "Traceback" not in out, out
             assert read_bag(bag).intact
     finally:

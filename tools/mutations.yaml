@@ -331,3 +331,10 @@
   replace: "        reachable = [o for o in options if True and"
   tests: ["test/test_diversion_leg.py::test_the_divert_takes_the_best_reachable_alternate_and_then_keeps_to_it"]
   why: the sim diverts to the best alternate it can reach
+
+- id: divert-never-waits
+  file: oei_advisor/sim/diversion_steering.py
+  find: "        return self.waiting and bool(self._begin())"
+  replace: "        return False"
+  tests: ["test/test_diversion_leg.py::test_a_divert_waits_for_a_usable_plan_and_says_why"]
+  why: a divert asked while no plan is usable begins with the first usable plan

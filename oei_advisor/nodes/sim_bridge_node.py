@@ -203,22 +203,27 @@ class SimBridgeNode(Node):
             self.advised_bank_rad = msg.advised.bank_rad
 
     def _on_diversion(self, msg: Diversion) -> None:
-        self.steering.on_plan(msg.status.validity != AdvisoryStatus.INVALID, msg.status.reason,
-                              [PlannedOption(o.icao, o.initial_course_rad, o.verdict)
-                               for o in msg.options])
+        if self.steering.on_plan(msg.status.validity != AdvisoryStatus.INVALID,
+                                 msg.status.reason,
+                                 [PlannedOption(o.icao, o.initial_course_rad, o.verdict)
+                                  for o in msg.options]):
+            self._turn_to_divert()
 
     def _divert(self, bank_rad: float) -> None:
-        icao = self.steering.start()
-        if not icao:
-            self.get_logger().warning(f"scenario: divert: not diverting, "
-                                      f"{self.steering.why_not()}")
+        if not self.steering.request(bank_rad):
+            self.get_logger().warning(f"scenario: divert: waiting for a usable plan "
+                                      f"({self.steering.why_not()})")
             return
+        self._turn_to_divert()
+
+    def _turn_to_divert(self) -> None:
+        """Onto the chosen alternate's course, and say when and where on sim/diversion_start."""
         change = wrap_pi(self.steering.course_rad - self.flight.sim.state().heading_rad)
-        self.get_logger().info(f"scenario: diverting to {icao}, course "
+        self.get_logger().info(f"scenario: diverting to {self.steering.icao}, course "
                                f"{math.degrees(self.steering.course_rad) % 360:.0f} deg true")
         if abs(change) > math.radians(1.0):
-            self.flight.start_turn(change, bank_rad)
-        self.divert_start = Header(stamp=s_to_stamp(self.stamp()), frame_id=icao)
+            self.flight.start_turn(change, self.steering.bank_rad)
+        self.divert_start = Header(stamp=s_to_stamp(self.stamp()), frame_id=self.steering.icao)
         self.pub_divert.publish(self.divert_start)
 
     def _apply(self, event: Event) -> None:
