@@ -31,3 +31,24 @@ def test_a_bench_sequence_runs_through_and_writes_its_figures(tmp_path: Path):
     figures = json.loads((tmp_path / "bench.json").read_text())["figures"]
     for key in ("latency_p50_ms", "latency_p99_ms", "hop_p50_ms", "hop_p99_ms", "replay_x"):
         assert key in figures and figures[key] > 0, key
+
+
+def test_a_helper_that_will_not_stop_is_killed_not_fatal():
+    """The bench stops its helpers with SIGINT; one that did not stop within the bound (the
+    bench's echo node, once, on a loaded machine) ended the whole bench with TimeoutExpired.
+    Planted: a process that ignores SIGINT; it is killed and the bench goes on."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        import bench
+    finally:
+        sys.path.pop(0)
+    stubborn = subprocess.Popen([sys.executable, "-c", "import signal, sys, time; "
+                                 "signal.signal(signal.SIGINT, signal.SIG_IGN); "
+                                 "print('ready', flush=True); time.sleep(60)"],
+                                stdout=subprocess.PIPE, text=True)
+    assert stubborn.stdout.readline().strip() == "ready"      # SIGINT ignored from here on
+    bench._stop(stubborn, 0.5)
+    assert stubborn.returncode == -9
+    polite = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    bench._stop(polite, 10.0)
+    assert polite.returncode != -9                            # stopped by SIGINT itself

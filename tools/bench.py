@@ -279,8 +279,7 @@ def bench_latency(seconds: float, on_input: bool = False, executor: str = "singl
         node.destroy_node()
         rclpy.shutdown(context=ctx)
         for p in (node_proc, echo):
-            p.send_signal(signal.SIGINT)
-            p.wait(timeout=10)
+            _stop(p, 10.0)
     if not (adv_lat and hop_lat):
         raise RuntimeError(f"latency bench: no samples ({len(adv_lat)} advisories, "
                            f"{len(hop_lat)} pings) after {seconds + GRAPH_BOUND_S:.0f} s")
@@ -318,6 +317,20 @@ def bench_bridge() -> None:
     report("sim bridge: speed while publishing at 50 Hz (rtf 0)",
            f"{x:.0f}x real time ({sim_s:.0f} s sim in "
            f"{wall - startup:.1f} s wall, start-up {startup:.1f} s excluded)", bridge_x=x)
+
+
+def _stop(proc: subprocess.Popen, timeout_s: float) -> None:
+    """SIGINT, then SIGKILL if it has not ended within ``timeout_s``: a helper that will not
+    stop (bench_echo once, a loaded machine in the suite) costs the bench nothing it measured,
+    and must not end it with a traceback."""
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        print(f"note: {Path(proc.args[-1]).name} did not stop on SIGINT in {timeout_s:.0f} s; "
+              f"killed", file=sys.stderr)
+        proc.kill()
+        proc.wait()
 
 
 def _raw_ceiling(topic: str, publisher_args: list[str]) -> float:
@@ -647,8 +660,7 @@ def bench_services(calls: int = 200) -> None:
     finally:
         node.destroy_node()
         rclpy.shutdown(context=ctx)
-        node_proc.send_signal(signal.SIGINT)
-        node_proc.wait(timeout=20)
+        _stop(node_proc, 20.0)
 
 
 def main() -> int:
