@@ -49,6 +49,11 @@ def test_a_helper_that_will_not_stop_is_killed_not_fatal():
     assert stubborn.stdout.readline().strip() == "ready"      # SIGINT ignored from here on
     bench._stop(stubborn, 0.5)
     assert stubborn.returncode == -9
-    polite = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
-    bench._stop(polite, 10.0)
+    # SIGINT's handler set explicitly: a child of an xdist worker inherits SIGINT ignored
+    polite = subprocess.Popen([sys.executable, "-c", "import signal, time; "
+                               "signal.signal(signal.SIGINT, signal.default_int_handler); "
+                               "print('ready', flush=True); time.sleep(60)"],
+                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    assert polite.stdout.readline().strip() == "ready"
+    bench._stop(polite, 30.0)
     assert polite.returncode != -9                            # stopped by SIGINT itself
