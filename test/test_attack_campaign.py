@@ -103,6 +103,9 @@ def test_a_campaign_stopped_by_an_error_still_reports_and_fails(monkeypatch) -> 
         sys.path.pop(0)
 
     def unanswered(c) -> None:
+        # once the node is up (a node still starting ignores the SIGINT that ends it, as
+        # a child of an xdist worker: SIGINT ignored is inherited), then as a call unanswered
+        assert c.spin_until(c.get.service_is_ready, 60.0)
         raise RuntimeError("/oei_advisor/change_state did not answer in 30 s")
 
     monkeypatch.setattr(attack_advisor, "bring_to_active", unanswered)
