@@ -6,6 +6,7 @@ environment before rclpy starts (these tools are run by hand as well as by the s
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -72,6 +73,16 @@ class AdvisorProcess(subprocess.Popen):
         exe = Path(sys.executable).parent / "oei-advisor-node"
         super().__init__([str(exe), *node_args], stdout=subprocess.DEVNULL, stderr=self.log,
                          text=True)
+
+    def stop(self, timeout_s: float) -> None:
+        """SIGINT, then SIGKILL if it has not ended within ``timeout_s``."""
+        if self.poll() is None:
+            self.send_signal(signal.SIGINT)
+            try:
+                self.wait(timeout=timeout_s)
+            except subprocess.TimeoutExpired:
+                self.kill()
+                self.wait()
 
     def stderr_tail(self, chars: int = 1500) -> str:
         """The last ``chars`` of what the node wrote on stderr."""

@@ -323,13 +323,7 @@ def run(requests: int, garbage: int, transitions: int, seed: int, hang_s: float)
         result["node_alive_at_the_error"] = proc.poll() is None
     finally:
         c.close()
-        if proc.poll() is None:
-            proc.send_signal(2)
-            try:
-                proc.wait(timeout=15)
-            except Exception:
-                proc.kill()
-                proc.wait()
+        proc.stop(15.0)
         result["node_exit_code"] = proc.returncode
         result["node_stderr_tail"] = proc.stderr_tail()
     phases = ("service_storm", "raw_flood", "lifecycle_storm")

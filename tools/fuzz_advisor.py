@@ -30,8 +30,6 @@ import contextlib
 import json
 import math
 import random
-import signal
-import subprocess
 import sys
 import time
 from collections.abc import Callable
@@ -280,12 +278,7 @@ def run(malformed_target: int, seed: int, max_seconds: float,
         crashed = proc.poll() is not None
     finally:
         fz.close()
-        if proc.poll() is None:
-            proc.send_signal(signal.SIGINT)
-            try:
-                proc.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                proc.kill()
+        proc.stop(10.0)
     rec = sorted(fz.recoveries_s)
     return {
         "malformed_inputs": fz.malformed_inputs, "rounds": fz.rounds,

@@ -22,13 +22,13 @@ from typing import Any
 import numpy as np
 
 from oei_advisor.diversion.geodesy import distance_and_course, track_length_m
-from oei_advisor.report.steady_flight import settled_from
+from oei_advisor.enums import Validity
+from oei_advisor.report.steady_flight import TURN_BANK_RAD, settled_from
 from oei_advisor.timebase import stamp_to_s
 from oei_advisor.units import NM_TO_M
 
 LEG_TOLERANCE = 0.03            # issue 27: planned and flown fuel within 3 %
-TURN_BANK_RAD = math.radians(10.0)
-INVALID = 2                     # AdvisoryStatus.INVALID
+INVALID = Validity.INVALID.value
 
 
 @dataclass

@@ -16,7 +16,12 @@ from oei_advisor.bag.completeness import completeness
 from oei_advisor.enums import Objective, Validity
 from oei_advisor.perf.turning import tighter_margin
 from oei_advisor.report.diversion_leg import DiversionLeg, diversion_leg
-from oei_advisor.report.steady_flight import SETTLE_BAND_MPS, SETTLE_MIN_S, settled_from
+from oei_advisor.report.steady_flight import (
+    SETTLE_BAND_MPS,
+    SETTLE_MIN_S,
+    TURN_BANK_RAD,
+    settled_from,
+)
 from oei_advisor.timebase import stamp_to_s
 from oei_advisor.units import FT_TO_M, KT_TO_MPS, NM_TO_M
 
@@ -29,7 +34,6 @@ ALTITUDE_TOLERANCE_M = 40.0 * FT_TO_M      # the README's claim: held within 40 
 # the steady part of a turn: |bank| within this of the turn's median |bank| (rolling in and
 # out excluded: the peaks of rudder and aileron come from there)
 STEADY_TURN_BANK_RAD = math.radians(1.5)
-TURN_BANK_RAD = math.radians(10.0)
 
 
 @dataclass

@@ -4,6 +4,8 @@ otherwise be charged to it)."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 # A leg's speed has settled once it stays within ±SETTLE_BAND_MPS (2 kt) of its own mean for the
@@ -14,6 +16,8 @@ SETTLE_MIN_S = 30.0
 # and 0.1 m/s of climb 1.4 %
 STEADY_ACCELERATION_MPS2 = 0.005
 STEADY_CLIMB_MPS = 0.1
+# a turn is flown where |bank| > 10° (the straight legs' one-engine bank is a few degrees)
+TURN_BANK_RAD = math.radians(10.0)
 
 
 def settled_from(t_s: np.ndarray, tas_mps: np.ndarray, altitude_m: np.ndarray | None = None,

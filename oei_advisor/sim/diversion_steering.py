@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-NOT_REACHABLE = 2        # DiversionOption.NOT_REACHABLE
+from oei_advisor.diversion.planner import NOT_REACHABLE
 
 
 @dataclass(frozen=True)
@@ -62,9 +62,10 @@ class DiversionSteering:
     def request(self, bank_rad: float) -> str:
         """Divert (at ``bank_rad``) to the best alternate of the latest plan: its ICAO code,
         or '' and :meth:`why_not` while there is none (then the first usable plan begins it)."""
-        if not self.active:
-            self.bank_rad = bank_rad
-        return self._begin() if not self.active else self.icao
+        if self.active:
+            return self.icao
+        self.bank_rad = bank_rad
+        return self._begin()
 
     def _begin(self) -> str:
         if self._best is None:
