@@ -75,6 +75,8 @@ def test_a_divert_waits_for_a_usable_plan_and_says_why():
 
 @pytest.mark.parametrize("value, message", [
     ({"bank_deg": 0}, "(0, 35]"), ({"bank_deg": 40}, "(0, 35]"), (True, "mapping"),
+    ({"bank_deg": float("nan")}, "finite"), ({"bank_deg": 1e300}, "(0, 35]"),
+    ({"bank_deg": -20}, "(0, 35]"), ({"bank_deg": "20"}, "number"),
     ({"bank_deg": 20, "icao": "YSSY"}, "divert.icao"), ({"heading_deg": 9}, "bank_deg"),
     ({}, "bank_deg")])
 def test_a_divert_event_needs_a_bank_within_35_degrees(value, message):
